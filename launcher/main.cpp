@@ -61,6 +61,10 @@ int Run(int argc, char** argv) {
   flags.Add("--dds-config", &dds_config, "Cyclone DDS config file; empty: built-in loopback");
   flags.Add("--agent-binary", &agent_binary, "agent executable; empty: the one beside swarm");
   flags.Add("--agent-wrapper", &agent_wrapper, "command that runs the agent, by path (e.g. \"/usr/bin/qemu-aarch64\")");
+  double loss = 0.0, latency_ms = 0.0, jitter_ms = 0.0;
+  flags.Add("--loss", &loss, "fraction of peer messages lost on every link (overrides the scenario)");
+  flags.Add("--latency-ms", &latency_ms, "peer message latency on every link, ms");
+  flags.Add("--jitter-ms", &jitter_ms, "peer message latency jitter (uniform +-), ms");
   bool no_record = false;
   flags.Add("--no-record", &no_record, "do not write <mode>/recording.mcap (MCAP for Foxglove)");
   flags.Add("--quiet", &quiet, "print only the table and errors");
@@ -71,6 +75,9 @@ int Run(int argc, char** argv) {
   if (flags.WasSet("--duration")) overrides.duration_s = duration_s;
   if (flags.WasSet("--seed")) overrides.seed = seed;
   if (flags.WasSet("--rate")) overrides.rate = rate;
+  if (flags.WasSet("--loss")) overrides.loss = loss;
+  if (flags.WasSet("--latency-ms")) overrides.latency_ms = latency_ms;
+  if (flags.WasSet("--jitter-ms")) overrides.jitter_ms = jitter_ms;
   overrides.mode = mode;
   overrides.realtime = realtime;
   const auto resolved = swarm::launcher::ResolveScenario(scenario_name, overrides);

@@ -122,6 +122,28 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     }
     s.mutable_timing()->set_rate(*overrides.rate);
   }
+  config::LinkFaults& faults = *s.mutable_comms()->mutable_faults();
+  if (overrides.loss) {
+    if (!(*overrides.loss >= 0.0 && *overrides.loss <= 1.0)) {
+      result.error = "--loss must be in [0, 1]";
+      return result;
+    }
+    faults.set_loss(*overrides.loss);
+  }
+  if (overrides.latency_ms) {
+    if (!(*overrides.latency_ms >= 0.0 && *overrides.latency_ms <= 60000.0)) {
+      result.error = "--latency-ms must be in [0, 60000]";
+      return result;
+    }
+    faults.set_latency_ms(*overrides.latency_ms);
+  }
+  if (overrides.jitter_ms) {
+    if (!(*overrides.jitter_ms >= 0.0 && *overrides.jitter_ms <= 60000.0)) {
+      result.error = "--jitter-ms must be in [0, 60000]";
+      return result;
+    }
+    faults.set_jitter_ms(*overrides.jitter_ms);
+  }
   if (overrides.robots) {
     const int count = *overrides.robots;
     if (count < 1 || count > 100) {
