@@ -6,7 +6,7 @@ target_include_directories(swarm_agent_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_agent_pipeline PUBLIC swarm_estimation swarm_mapping PRIVATE swarm_warnings)
 
 # The process: DDS adapters around the pipeline.
-add_executable(agent main.cpp agent_node.cpp scenario_options.cpp peer_book.cpp)
+add_executable(agent main.cpp agent_node.cpp agent_messages.cpp scenario_options.cpp peer_book.cpp)
 target_link_libraries(agent PRIVATE swarm_agent_pipeline swarm_dds swarm_config swarm_process spdlog::spdlog
                       swarm_warnings)
 
