@@ -5,12 +5,17 @@ add_library(swarm_agent_pipeline STATIC pipeline/agent_mode.cpp pipeline/agent_p
 target_include_directories(swarm_agent_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_agent_pipeline PUBLIC swarm_estimation swarm_mapping PRIVATE swarm_warnings)
 
+# The agents' side of the virtual network (loss, latency, partitions): pure, seeded.
+add_library(swarm_comms STATIC comms/link_faults.cpp comms/virtual_channel.cpp)
+target_include_directories(swarm_comms PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_comms PRIVATE swarm_warnings)
+
 # The process: DDS adapters around the pipeline.
 add_executable(agent main.cpp agent_node.cpp agent_messages.cpp scenario_options.cpp peer_book.cpp)
-target_link_libraries(agent PRIVATE swarm_agent_pipeline swarm_dds swarm_config swarm_process spdlog::spdlog
+target_link_libraries(agent PRIVATE swarm_agent_pipeline swarm_comms swarm_dds swarm_config swarm_process spdlog::spdlog
                       swarm_warnings)
 
 # The centralized reference (one joint EKF over all robots), a process of its own.
 add_executable(centralized centralized/centralized_main.cpp scenario_options.cpp)
-target_link_libraries(centralized PRIVATE swarm_agent_pipeline swarm_dds swarm_config swarm_process
+target_link_libraries(centralized PRIVATE swarm_agent_pipeline swarm_comms swarm_dds swarm_config swarm_process
                       spdlog::spdlog swarm_warnings)

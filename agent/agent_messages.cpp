@@ -134,4 +134,20 @@ void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id,
   writer.Write(msg);
 }
 
+void PublishCommsStats(const dds::Writer<swarm_msg_CommsStats>& writer, int robot_id, int64_t step,
+                       const comms::VirtualChannel& channel, const StepTotals& totals) {
+  std::vector<swarm_msg_CommsLink> links;
+  for (const auto& [sender, counters] : channel.links()) {
+    links.push_back({sender, counters.sent, counters.dropped, counters.delayed,
+                     counters.late_fused, counters.too_old});
+  }
+  swarm_msg_CommsStats msg{};
+  msg.robot_id = robot_id;
+  msg.step = step;
+  msg.replays = totals.replays;
+  msg.replayed_steps = totals.replayed_steps;
+  dds::BorrowSequence(msg.links, links);
+  writer.Write(msg);
+}
+
 }  // namespace swarm::agent

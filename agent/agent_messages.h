@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "agent/comms/virtual_channel.h"
 #include "agent/peer_book.h"
 #include "agent/pipeline/agent_pipeline.h"
 #include "common/dds/topics.h"
@@ -45,5 +46,8 @@ swarm_msg_PoseEstimate ToEstimateMsg(int robot_id, int64_t step, double stamp_s,
 
 void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id, int64_t step,
                 const mapping::OccupancyGrid& grid);
+
+void PublishCommsStats(const dds::Writer<swarm_msg_CommsStats>& writer, int robot_id, int64_t step,
+                       const comms::VirtualChannel& channel, const StepTotals& totals);
 
 }  // namespace swarm::agent

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "agent/agent_messages.h"
+#include "agent/comms/virtual_channel.h"
 #include "agent/peer_book.h"
 #include "agent/pipeline/agent_pipeline.h"
 #include "agent/scenario_options.h"
@@ -46,8 +47,8 @@ int RunAgentNode(const AgentNodeOptions& options) {
 
   // The paper's one-time initial pose capture: the agent starts where the scenario puts it.
   const Pose2 start(me->start().x_m(), me->start().y_m(), me->start().theta_rad());
-  AgentPipeline pipeline(PipelineOptionsFromScenario(scenario, options.mode), start,
-                         StartCovarianceFromScenario(scenario, *me));
+  const PipelineOptions pipeline_options = PipelineOptionsFromScenario(scenario, options.mode);
+  AgentPipeline pipeline(pipeline_options, start, StartCovarianceFromScenario(scenario, *me));
 
   dds::Participant participant(dds::kDomainId, options.dds_config, options.run_id);
   dds::Topic<swarm_msg_SensorFrame> frame_topic(participant, options.robot_id);
@@ -55,6 +56,8 @@ int RunAgentNode(const AgentNodeOptions& options) {
   dds::Topic<swarm_msg_OccupancyMap> map_topic(participant);
   dds::Topic<swarm_msg_ProcessStatus> status_topic(participant);
   dds::Topic<swarm_msg_PeerDetection> detection_topic(participant);
+  dds::Topic<swarm_msg_CommsStats> comms_topic(participant);
+  dds::Writer<swarm_msg_CommsStats> comms_out(participant, comms_topic);
   dds::Reader<swarm_msg_SensorFrame> frames(participant, frame_topic);
   dds::Reader<swarm_msg_PeerDetection> detections(participant, detection_topic);
   dds::Writer<swarm_msg_PeerDetection> detections_out(participant, detection_topic);
@@ -95,9 +98,9 @@ int RunAgentNode(const AgentNodeOptions& options) {
           .asDiagonal();
   std::vector<int> robot_ids;
   for (const config::Robot& robot : scenario.robot()) robot_ids.push_back(robot.id());
-  PeerBook peers(options.robot_id, robot_ids);
+  PeerBook peers(options.robot_id, robot_ids, pipeline_options.history_steps + 2);
+  comms::VirtualChannel channel(options.robot_id, CommsOptionsFromScenario(scenario));
   std::deque<OwnedSensorFrame> pending_frames;
-  std::vector<OwnSighting> previous_sightings;  // our sightings of the last processed step
   auto waiting_since = Clock::time_point::max();
 
   while (true) {
@@ -106,18 +109,24 @@ int RunAgentNode(const AgentNodeOptions& options) {
       break;
     }
     waitset.Wait(std::chrono::milliseconds(pending_frames.empty() ? 100 : 5));
+    // Every peer message passes the virtual channel, which says whether and when we may
+    // use it; the lockstep rule still sees every arrival.
     peer_estimates.TakeEach([&](const swarm_msg_PoseEstimate& peer) {
-      if (peer.robot_id == options.robot_id) return;
+      if (peer.robot_id == options.robot_id || !peers.known(peer.robot_id)) return;
       if (auto estimate = FromEstimateMsg(peer)) {
-        peers.AddEstimate(*estimate);
+        const auto verdict =
+            channel.Admit(peer.robot_id, comms::MessageKind::kEstimate, peer.stamp_s);
+        peers.AddEstimate(*estimate, verdict.delivered ? verdict.release_s : -1.0);
       } else {
         ++rejected_peer_samples;
       }
     });
     detections.TakeEach([&](const swarm_msg_PeerDetection& detection) {
-      if (detection.target_id != options.robot_id) return;
+      if (detection.target_id != options.robot_id || !peers.known(detection.detector_id)) return;
       if (auto of_us = FromDetectionMsg(detection)) {
-        peers.AddDetection(*of_us);
+        const auto verdict =
+            channel.Admit(detection.detector_id, comms::MessageKind::kDetection, detection.stamp_s);
+        peers.AddDetection(*of_us, verdict.delivered ? verdict.release_s : -1.0);
       } else {
         ++rejected_peer_samples;
       }
@@ -163,23 +172,31 @@ int RunAgentNode(const AgentNodeOptions& options) {
       waiting_since = Clock::time_point::max();
 
       StepInput input = ToStepInput(frame.sample, encoders);
-      input.peer_positions_m = peers.LatestPositions();
       if (greedy && last_step >= 0) {
-        peers.Collect(last_step, previous_sightings, sensor_covariance, &input.seen_by_peers,
-                      &input.peers_we_saw);
+        // A message is usable from the first step processed at or after its arrival time.
+        input.peer_groups = peers.TakeReleased(frame.sample.stamp_s + 1e-9, last_step,
+                                               sensor_covariance);
       }
-      pipeline.Process(input);
+      input.peer_positions_m = peers.LatestPositions();
+      for (const LateFate& fate : pipeline.Process(input)) {
+        if (fate.fused) {
+          channel.CountLateFused(fate.peer_id);
+        } else {
+          channel.CountTooOld(fate.peer_id);
+        }
+      }
       last_step = frame.sample.step;
       last_stamp_s = frame.sample.stamp_s;
       last_frame_time = Clock::now();
 
-      // Our sightings of this step: published with our estimate now, fused by us next step.
-      previous_sightings.clear();
+      // Our sightings of this step: published with our estimate now, fused by us when the
+      // seen peers' estimates of this step reach us.
+      std::vector<OwnSighting> own_sightings;
       std::vector<int32_t> detected_ids;
       for (uint32_t i = 0; i < frame.sample.sightings._length; ++i) {
         const swarm_msg_PeerSighting& sighting = frame.sample.sightings._buffer[i];
         if (!std::isfinite(sighting.range_m) || !std::isfinite(sighting.bearing_rad)) continue;
-        previous_sightings.push_back({sighting.target_id,
+        own_sightings.push_back({sighting.target_id,
                                       Eigen::Vector2d(sighting.range_m, sighting.bearing_rad)});
         detected_ids.push_back(sighting.target_id);
         detections_out.Write(ToDetectionMsg(options.robot_id, sighting, frame.sample.step,
@@ -187,8 +204,11 @@ int RunAgentNode(const AgentNodeOptions& options) {
       }
       estimates.Write(
           ToEstimateMsg(options.robot_id, frame.sample.step, frame.sample.stamp_s, pipeline, detected_ids));
+      peers.AddOwnSightings(frame.sample.step, std::move(own_sightings));
       if (frame.sample.stamp_s >= next_map_s) {
         PublishMap(maps, options.robot_id, frame.sample.step, pipeline.grid());
+        PublishCommsStats(comms_out, options.robot_id, frame.sample.step, channel,
+                          pipeline.totals());
         next_map_s += map_period_s;
       }
       pending_frames.pop_front();
@@ -208,7 +228,9 @@ int RunAgentNode(const AgentNodeOptions& options) {
   // The final map and estimates must reach the monitor before the goodbye does: the monitor
   // takes the goodbye as "nothing more from this agent".
   PublishMap(maps, options.robot_id, last_step, pipeline.grid());
+  PublishCommsStats(comms_out, options.robot_id, last_step, channel, pipeline.totals());
   maps.WaitForAcks(std::chrono::seconds(5));
+  comms_out.WaitForAcks(std::chrono::seconds(2));
   estimates.WaitForAcks(std::chrono::seconds(5));
   dds::PublishStatus(status, swarm_msg_ROLE_AGENT, options.robot_id,
                      exit_code == kExitOk ? swarm_msg_STATE_FINISHED : swarm_msg_STATE_FAILED,

@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-#include "agent/core/estimation/range_bearing.h"
+#include "agent/pipeline/peer_measurements.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::agent {
@@ -36,38 +36,53 @@ struct OwnSighting {
   Eigen::Vector2d range_bearing = Eigen::Vector2d::Zero();
 };
 
-// What one agent knows of its peers: their recent estimates, their detections of us, who is
-// alive. Pure bookkeeping (no DDS), so the lockstep rule can be tested alone.
+// What one agent knows of its peers: which messages arrived (for the lockstep rule), which
+// of them the comms channel has released to us by now (for fusion), who is alive. Pure
+// bookkeeping (no DDS), so both rules can be tested alone.
 class PeerBook {
  public:
+  // Arrivals and our own sightings are remembered for `history_steps` steps.
   PeerBook(int own_id, const std::vector<int>& peer_ids, int64_t history_steps = 64);
 
-  void AddEstimate(const PeerEstimate& estimate);
-  void AddDetection(const DetectionOfUs& detection);
+  // Every message that arrived over DDS is noted; `release_s` is when the channel lets us use
+  // it (sim time), or negative when the channel dropped it.
+  void AddEstimate(const PeerEstimate& estimate, double release_s = 0.0);
+  void AddDetection(const DetectionOfUs& detection, double release_s = 0.0);
+  void AddOwnSightings(int64_t step, std::vector<OwnSighting> sightings);
   void MarkGone(int peer_id);                // finished, failed or stalled
-  // Lockstep: every live peer's estimate of `step` is here, and every detection of us those
-  // estimates announce. Peers still missing are returned in `missing` when not null.
+  // Lockstep: every live peer's estimate of `step` arrived, and every detection of us those
+  // estimates announce (dropped or not). Peers still missing go to `missing` when not null.
   bool Complete(int64_t step, std::vector<int>* missing = nullptr) const;
 
-  // The peer measurements of `step`: detections of us, and our `own` sightings joined with
-  // the seen peers' estimates of that step (sightings of peers without one are dropped).
-  void Collect(int64_t step, const std::vector<OwnSighting>& own,
-               const Eigen::Matrix2d& own_sensor_covariance,
-               std::vector<estimation::PeerSightingInput>* seen_by_peers,
-               std::vector<estimation::PeerSightingInput>* peers_we_saw) const;
+  // The peer measurements released by `now_s` with stamps up to `max_step`, not handed out
+  // before, by stamp (oldest first): peers' detections of us, and our sightings joined with
+  // the seen peers' estimates of the same step (a sighting whose estimate never comes is
+  // never fused).
+  std::vector<PeerGroup> TakeReleased(double now_s, int64_t max_step,
+                                      const Eigen::Matrix2d& own_sensor_covariance);
 
-  // The newest position of every peer (for the mapper's mask).
+  // The newest released position of every peer (for the mapper's mask).
   std::vector<Eigen::Vector2d> LatestPositions() const;
   bool alive(int peer_id) const { return alive_.count(peer_id) > 0; }
+  bool known(int peer_id) const { return peers_.count(peer_id) > 0; }
 
  private:
+  template <typename T>
+  struct Pending {
+    T message;
+    double release_s;
+  };
   void Trim(int64_t newest_step);
+
   int own_id_;
   int64_t history_steps_;
   std::set<int> peers_;
   std::set<int> alive_;
-  std::map<std::pair<int, int64_t>, PeerEstimate> estimates_;      // (peer, step)
-  std::map<std::pair<int, int64_t>, DetectionOfUs> detections_;    // (detector, step)
+  std::map<std::pair<int, int64_t>, bool> arrived_estimates_;  // (peer, step) -> saw us
+  std::set<std::pair<int, int64_t>> arrived_detections_;       // (detector, step)
+  std::map<std::pair<int, int64_t>, Pending<PeerEstimate>> pending_estimates_;
+  std::map<std::pair<int, int64_t>, Pending<DetectionOfUs>> pending_detections_;
+  std::map<int64_t, std::vector<OwnSighting>> own_sightings_;  // by step
   std::map<int, PeerEstimate> latest_;
 };
 

@@ -1,5 +1,7 @@
 #include "agent/scenario_options.h"
 
+#include <cmath>
+
 namespace swarm::agent {
 
 PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode) {
@@ -34,6 +36,48 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
   options.mapper.beam_stride = mapper.beam_stride();
   options.mapper.max_turn_rate_rad_s = mapper.max_turn_rate_rad_s();
   options.mapper.peer_mask_radius_m = mapper.peer_mask_radius_m();
+
+  const config::Comms& comms = scenario.comms();
+  switch (comms.late_policy()) {
+    case config::Comms::AS_CURRENT: options.late_policy = LatePolicy::kAsCurrent; break;
+    case config::Comms::DROP_LATE: options.late_policy = LatePolicy::kDrop; break;
+    default: options.late_policy = LatePolicy::kReplay; break;
+  }
+  options.history_steps = static_cast<int>(std::ceil(comms.history_s() / options.step_s));
+  return options;
+}
+
+namespace {
+
+comms::LinkFaults LinkFaultsFrom(const config::LinkFaults& faults) {
+  comms::LinkFaults out;
+  out.loss = faults.loss();
+  out.burst_length = faults.burst_length();
+  out.latency_s = faults.latency_ms() * 1e-3;
+  out.jitter_s = faults.jitter_ms() * 1e-3;
+  out.max_messages_per_s = faults.max_messages_per_s();
+  return out;
+}
+
+}  // namespace
+
+comms::CommsOptions CommsOptionsFromScenario(const config::Scenario& scenario) {
+  const config::Comms& in = scenario.comms();
+  comms::CommsOptions options;
+  options.seed = scenario.seed();
+  options.faults = LinkFaultsFrom(in.faults());
+  for (const config::LinkOverride& link : in.link()) {
+    options.overrides.push_back({link.sender(), link.receiver(), LinkFaultsFrom(link.faults())});
+  }
+  for (const config::Partition& partition : in.partition()) {
+    options.partitions.push_back(
+        {partition.start_s(), partition.end_s(),
+         std::vector<int>(partition.group_a().begin(), partition.group_a().end()),
+         std::vector<int>(partition.group_b().begin(), partition.group_b().end())});
+  }
+  for (const config::Dropout& dropout : in.dropout()) {
+    options.dropouts.push_back({dropout.robot(), dropout.start_s(), dropout.end_s()});
+  }
   return options;
 }
 

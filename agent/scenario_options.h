@@ -1,5 +1,6 @@
 #pragma once
 
+#include "agent/comms/link_faults.h"
 #include "agent/pipeline/agent_pipeline.h"
 #include "scenario.pb.h"
 
@@ -7,6 +8,9 @@ namespace swarm::agent {
 
 // The agent's part of a scenario, as the pipeline's plain options.
 PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode);
+
+// The scenario's comms block as the virtual channel's options.
+comms::CommsOptions CommsOptionsFromScenario(const config::Scenario& scenario);
 
 // The start covariance the scenario gives `robot` (diagonal; a beacon's is its survey's).
 Eigen::Matrix3d StartCovarianceFromScenario(const config::Scenario& scenario,

@@ -65,6 +65,8 @@ int Run(int argc, char** argv) {
   flags.Add("--loss", &loss, "fraction of peer messages lost on every link (overrides the scenario)");
   flags.Add("--latency-ms", &latency_ms, "peer message latency on every link, ms");
   flags.Add("--jitter-ms", &jitter_ms, "peer message latency jitter (uniform +-), ms");
+  std::string late_policy;
+  flags.Add("--late-policy", &late_policy, "late peer measurements: replay | as-current | drop (default: the scenario's, replay)");
   bool no_record = false;
   flags.Add("--no-record", &no_record, "do not write <mode>/recording.mcap (MCAP for Foxglove)");
   flags.Add("--quiet", &quiet, "print only the table and errors");
@@ -78,6 +80,7 @@ int Run(int argc, char** argv) {
   if (flags.WasSet("--loss")) overrides.loss = loss;
   if (flags.WasSet("--latency-ms")) overrides.latency_ms = latency_ms;
   if (flags.WasSet("--jitter-ms")) overrides.jitter_ms = jitter_ms;
+  if (!late_policy.empty()) overrides.late_policy = late_policy;
   overrides.mode = mode;
   overrides.realtime = realtime;
   const auto resolved = swarm::launcher::ResolveScenario(scenario_name, overrides);
@@ -132,6 +135,12 @@ int Run(int argc, char** argv) {
     if (mode_metrics.is_discarded()) {
       std::fprintf(stderr, "swarm: %s/metrics.json missing or malformed\n", trial.mode_dir.c_str());
       return swarm::kExitRuntimeError;
+    }
+    // The monitor's comms counters (greedy modes have peers to hear; others send nothing).
+    std::ifstream comms_in(trial.mode_dir + "/comms.json");
+    if (comms_in) {
+      nlohmann::ordered_json comms = nlohmann::ordered_json::parse(comms_in, nullptr, false);
+      if (!comms.is_discarded()) mode_metrics["comms"] = std::move(comms);
     }
     metrics.push_back(std::move(mode_metrics));
   }

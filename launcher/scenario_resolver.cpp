@@ -144,6 +144,20 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     }
     faults.set_jitter_ms(*overrides.jitter_ms);
   }
+  if (overrides.late_policy) {
+    const std::string& policy = *overrides.late_policy;
+    config::Comms& comms = *s.mutable_comms();
+    if (policy == "replay") {
+      comms.set_late_policy(config::Comms::REPLAY);
+    } else if (policy == "as-current") {
+      comms.set_late_policy(config::Comms::AS_CURRENT);
+    } else if (policy == "drop") {
+      comms.set_late_policy(config::Comms::DROP_LATE);
+    } else {
+      result.error = "--late-policy '" + policy + "' unknown (replay, as-current, drop)";
+      return result;
+    }
+  }
   if (overrides.robots) {
     const int count = *overrides.robots;
     if (count < 1 || count > 100) {

@@ -77,6 +77,7 @@ nlohmann::ordered_json BuildSummary(const std::string& scenario, uint64_t seed, 
     entry["steps"] = metrics["steps"];
     entry["eta_percent"] = nullptr;
     AddConsistency(metrics["robots"], &entry);
+    if (metrics.contains("comms")) entry["comms"] = metrics["comms"];
     if (odometry != nullptr && mode != "odometry") {
       const double baseline = WorstPeak((*odometry)["robots"]);
       if (baseline > 0.0) {

@@ -3,8 +3,8 @@ add_library(swarm_monitor_core STATIC core/error_tracker.cpp)
 target_include_directories(swarm_monitor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_monitor_core PUBLIC swarm_geometry PRIVATE swarm_warnings)
 
-add_library(swarm_monitor_outputs STATIC run_outputs.cpp)
-target_link_libraries(swarm_monitor_outputs PUBLIC swarm_monitor_core nlohmann_json::nlohmann_json
+add_library(swarm_monitor_outputs STATIC run_outputs.cpp comms_ledger.cpp)
+target_link_libraries(swarm_monitor_outputs PUBLIC swarm_monitor_core swarm_msgs nlohmann_json::nlohmann_json
                       PRIVATE swarm_io swarm_warnings)
 
 # Recording schemas: Foxglove's well-known .proto files come from the npm package

@@ -16,6 +16,7 @@
 #include "common/dds/waitset.h"
 #include "common/process/exit_codes.h"
 #include "common/process/stop_signal.h"
+#include "monitor/comms_ledger.h"
 #include "monitor/core/error_tracker.h"
 #include "monitor/recorder.h"
 #include "monitor/run_outputs.h"
@@ -83,6 +84,9 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
   dds::Reader<swarm_msg_PoseEstimate> estimates(participant, estimate_topic);
   dds::Reader<swarm_msg_OccupancyMap> maps(participant, map_topic);
   dds::Reader<swarm_msg_ProcessStatus> statuses(participant, status_topic);
+  dds::Topic<swarm_msg_CommsStats> comms_topic(participant);
+  dds::Reader<swarm_msg_CommsStats> comms_stats(participant, comms_topic);
+  CommsLedger comms;
   dds::Writer<swarm_msg_ProcessStatus> status(participant, status_topic);
   // The recorded robot's sensor frames (LiDAR, peer fixes): only read when recording.
   const int scan_robot_id = options.record_robot_id > 0 || robot_count == 0
@@ -158,6 +162,7 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
       map.confidence.assign(m.confidence._buffer, m.confidence._buffer + cells);
       if (recorder) recorder->OnMap(m);
     });
+    comms_stats.TakeEach([&](const swarm_msg_CommsStats& c) { comms.Add(c); });
     if (frames) {
       frames->TakeEach([&](const swarm_msg_SensorFrame& f) {
         if (recorder) recorder->OnSensorFrame(f);
@@ -187,6 +192,8 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
     }
   }
 
+  // An agent's last counters come just before its goodbye: take them after the loop too.
+  comms_stats.TakeEach([&](const swarm_msg_CommsStats& c) { comms.Add(c); });
   if (recorder) {
     const uint64_t messages = recorder->message_count();
     if (const std::string error = recorder->Close(); !error.empty()) {
@@ -214,7 +221,8 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
   }
   const auto stats = tracker.Stats();
   for (const std::string& error : {WriteErrorLog(options.out_dir, tracker.rows()),
-                                   WriteMetrics(options.out_dir, facts, stats)}) {
+                                   WriteMetrics(options.out_dir, facts, stats),
+                                   comms.Write(options.out_dir)}) {
     if (!error.empty()) {
       spdlog::error("{}", error);
       exit_code = kExitRuntimeError;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "agent/core/mapping/laser_scan.h"
 #include "agent/core/mapping/scan_mapper.h"
 #include "agent/pipeline/agent_mode.h"
+#include "agent/pipeline/peer_measurements.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::agent {
@@ -25,10 +27,16 @@ struct StepInput {
   std::optional<Eigen::Vector2d> peer_fix_xy_m;  // the paper's proxy fix, world frame
   double peer_fix_sigma_m = 0.0;
   std::vector<Eigen::Vector2d> peer_positions_m; // latest estimates of the other robots
-  // Peer measurements of the PREVIOUS step, fused at their own stamp before this step's
-  // prediction (the state is still at that step then, so no replay is needed):
-  std::vector<estimation::PeerSightingInput> seen_by_peers;  // peers' detections of us
-  std::vector<estimation::PeerSightingInput> peers_we_saw;   // our sightings + their estimates
+  // Peer measurements that reached us since the last step, by stamp. Those of the previous
+  // step are on time: the state is still at their stamp. Older ones are late (see LatePolicy).
+  std::vector<PeerGroup> peer_groups;
+};
+
+// What to do with a peer measurement that arrives after the step it was taken at.
+enum class LatePolicy {
+  kReplay,     // rewind to its stamp, fuse it there, re-apply every step since
+  kAsCurrent,  // fuse it now, as if taken now (cheap, wrong by the motion since its stamp)
+  kDrop,       // throw it away
 };
 
 struct PipelineOptions {
@@ -40,6 +48,8 @@ struct PipelineOptions {
   double gate_probability = 0.99;
   mapping::OccupancyGridOptions grid;
   mapping::ScanMapperOptions mapper;
+  LatePolicy late_policy = LatePolicy::kReplay;
+  int history_steps = 63;  // how far back a late measurement can still be fused (2 s)
 };
 
 struct StepTotals {
@@ -50,6 +60,14 @@ struct StepTotals {
   int64_t rejected = 0;
   int64_t scans_inserted = 0;
   int64_t scans_skipped_turning = 0;
+  int64_t replays = 0;          // rewinds for late measurements
+  int64_t replayed_steps = 0;   // steps re-applied by them
+};
+
+// The fate of each late peer measurement of one step, for the comms counters.
+struct LateFate {
+  int peer_id = 0;
+  bool fused = false;  // false: too old for the history (or the policy drops late ones)
 };
 
 // One agent's estimation and mapping, step by step: predict from the wheel encoders, then one
@@ -59,7 +77,8 @@ class AgentPipeline {
   AgentPipeline(const PipelineOptions& options, const Pose2& start_pose,
                 const Eigen::Matrix3d& start_covariance);
 
-  void Process(const StepInput& input);
+  // Returns what became of the late peer measurements in `input` (on-time ones are not listed).
+  std::vector<LateFate> Process(const StepInput& input);
 
   const Pose2& pose() const { return ekf_.state(); }
   const Eigen::Matrix3d& covariance() const { return ekf_.covariance(); }
@@ -67,13 +86,37 @@ class AgentPipeline {
   const mapping::OccupancyGrid& grid() const { return mapper_.grid(); }
 
  private:
-  void FusePeers(const StepInput& input);
+  // One processed step, kept so a late measurement can be fused at its stamp and the steps
+  // after it re-applied.
+  struct HistoryEntry {
+    int64_t step = 0;
+    Pose2 pose;                    // after this step's own corrections, before its peer items
+    Eigen::Matrix3d covariance;
+    estimation::WheelOdometry odometry{0.0, 0.0};
+    double imu_yaw_rad = 0.0;
+    std::optional<Eigen::Vector2d> peer_fix_xy_m;
+    double peer_fix_sigma_m = 0.0;
+    std::vector<PeerItem> peer_items;  // every peer measurement stamped at this step
+    estimation::CorrectionReport peer_counted;  // what of them the totals already hold
+  };
+
+  // Predict from the encoders, then correct with IMU heading and proxy fix.
+  estimation::CorrectionReport OwnStep(const estimation::WheelOdometry& odometry,
+                                       double imu_yaw_rad,
+                                       const std::optional<Eigen::Vector2d>& peer_fix_xy_m,
+                                       double peer_fix_sigma_m);
+  estimation::CorrectionReport FusePeerItems(const std::vector<PeerItem>& items);
+  // Fuses `entry`'s peer items onto the current state; counts only what is new.
+  void FuseEntry(HistoryEntry& entry);
+  void Replay(size_t from_index);
+  std::optional<size_t> Find(int64_t step) const;  // index into history_
   void Count(const estimation::CorrectionReport& report, bool peer);
 
   const PipelineOptions options_;
   estimation::PoseEkf ekf_;
   mapping::ScanMapper mapper_;
   StepTotals totals_;
+  std::deque<HistoryEntry> history_;
   std::vector<estimation::Measurement> measurements_;  // reused each step
 };
 

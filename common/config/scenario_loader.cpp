@@ -61,6 +61,44 @@ class Locator {
 bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
 bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
 
+// "" or what is wrong with one link's faults.
+std::string CheckLinkFaults(const LinkFaults& f) {
+  if (!(f.loss() >= 0.0 && f.loss() <= 1.0)) return "loss must be in [0, 1]";
+  if (!NonNegative(f.burst_length())) return "burst_length must be >= 0";
+  if (!NonNegative(f.latency_ms()) || f.latency_ms() > 60000.0) return "latency_ms must be in [0, 60000]";
+  if (!NonNegative(f.jitter_ms()) || f.jitter_ms() > 60000.0) return "jitter_ms must be in [0, 60000]";
+  if (!NonNegative(f.max_messages_per_s())) return "max_messages_per_s must be >= 0";
+  return "";
+}
+
+std::string CheckComms(const Comms& c, const std::set<int>& ids) {
+  if (std::string error = CheckLinkFaults(c.faults()); !error.empty()) return "faults: " + error;
+  const auto known = [&](int id) { return id == 0 || ids.count(id) > 0; };
+  for (int i = 0; i < c.link_size(); ++i) {
+    const std::string where = "link[" + std::to_string(i) + "]: ";
+    if (!known(c.link(i).sender()) || !known(c.link(i).receiver())) {
+      return where + "sender and receiver must be robot ids (or 0 for any)";
+    }
+    if (std::string error = CheckLinkFaults(c.link(i).faults()); !error.empty()) return where + error;
+  }
+  for (int i = 0; i < c.partition_size(); ++i) {
+    const Partition& p = c.partition(i);
+    const std::string where = "partition[" + std::to_string(i) + "]: ";
+    if (!NonNegative(p.start_s()) || !(p.end_s() > p.start_s())) return where + "need 0 <= start_s < end_s";
+    if (p.group_a_size() == 0) return where + "group_a is empty";
+    for (const int id : p.group_a()) if (!ids.count(id)) return where + "unknown robot " + std::to_string(id);
+    for (const int id : p.group_b()) if (!ids.count(id)) return where + "unknown robot " + std::to_string(id);
+  }
+  for (int i = 0; i < c.dropout_size(); ++i) {
+    const Dropout& d = c.dropout(i);
+    const std::string where = "dropout[" + std::to_string(i) + "]: ";
+    if (!ids.count(d.robot())) return where + "unknown robot " + std::to_string(d.robot());
+    if (!NonNegative(d.start_s()) || !(d.end_s() > d.start_s())) return where + "need 0 <= start_s < end_s";
+  }
+  if (!NonNegative(c.history_s()) || c.history_s() > 60.0) return "history_s must be in [0, 60]";
+  return "";
+}
+
 // Returns "" or the first semantic error. Locations are those of the top-level fields
 // (nested fields name their path).
 std::string Validate(const Scenario& s, const Locator& at) {
@@ -130,6 +168,9 @@ std::string Validate(const Scenario& s, const Locator& at) {
   if (!Positive(t.step_s()) || !Positive(t.rate()) || !Positive(t.stall_timeout_s()) ||
       !Positive(t.startup_timeout_s()) || !Positive(t.sample_rate_hz())) {
     return at.At(s, "timing", -1, "step_s, rate, timeouts and sample_rate_hz must be > 0");
+  }
+  if (std::string error = CheckComms(s.comms(), ids); !error.empty()) {
+    return at.At(s, "comms", -1, error);
   }
   return "";
 }

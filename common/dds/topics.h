@@ -43,6 +43,14 @@ struct TopicTraits<swarm_msg_PeerDetection> {
   static const dds_topic_descriptor_t* Descriptor() { return &swarm_msg_PeerDetection_desc; }
 };
 
+// Cumulative counters: only the newest per agent matters, and a late monitor still gets it.
+template <>
+struct TopicTraits<swarm_msg_CommsStats> {
+  static constexpr const char* kName = "swarm/comms_stats";
+  static constexpr QosProfile kQos = QosProfile::kReliableLatestDurable;
+  static const dds_topic_descriptor_t* Descriptor() { return &swarm_msg_CommsStats_desc; }
+};
+
 // Large and slow: only the newest map per robot matters, and a late monitor still gets it.
 template <>
 struct TopicTraits<swarm_msg_OccupancyMap> {

@@ -40,15 +40,59 @@ TEST(PeerBook, GonePeersAreNotWaitedForUntilTheyReport) {
   EXPECT_FALSE(book.Complete(11));
 }
 
-TEST(PeerBook, CollectJoinsOurSightingsWithTheSeenPeersEstimates) {
+DetectionOfUs DetectionBy(int detector, int64_t step) {
+  DetectionOfUs detection;
+  detection.detector_id = detector;
+  detection.step = step;
+  detection.range_bearing = Eigen::Vector2d(1.5, 0.2);
+  return detection;
+}
+
+const Eigen::Matrix2d kSensorCovariance = Eigen::Matrix2d::Identity() * 1e-4;
+
+TEST(PeerBook, ReleasedEstimatesJoinOurSightingsOfTheSameStep) {
   PeerBook book(1, {1, 2, 3});
+  book.AddOwnSightings(4, {{2, Eigen::Vector2d(1.0, 0.0)}, {3, Eigen::Vector2d(2.0, 0.0)}});
   book.AddEstimate(Estimate(2, 4));
-  std::vector<estimation::PeerSightingInput> seen_by_peers, peers_we_saw;
-  book.Collect(4, {{2, Eigen::Vector2d(1.0, 0.0)}, {3, Eigen::Vector2d(2.0, 0.0)}},
-               Eigen::Matrix2d::Identity() * 1e-4, &seen_by_peers, &peers_we_saw);
-  ASSERT_EQ(peers_we_saw.size(), 1u);  // no estimate of robot 3 at step 4: dropped
-  EXPECT_TRUE(peers_we_saw[0].other_pose.isApprox(Pose2(2.0, 0.0, 0.0)));
-  EXPECT_TRUE(seen_by_peers.empty());
+  const auto groups = book.TakeReleased(1.0, 4, kSensorCovariance);
+  ASSERT_EQ(groups.size(), 1u);
+  ASSERT_EQ(groups[0].items.size(), 1u);  // no estimate of robot 3 at step 4: nothing for it
+  EXPECT_EQ(groups[0].step, 4);
+  EXPECT_EQ(groups[0].items[0].peer_id, 2);
+  EXPECT_FALSE(groups[0].items[0].we_are_target);
+  EXPECT_TRUE(groups[0].items[0].sighting.other_pose.isApprox(Pose2(2.0, 0.0, 0.0)));
+  EXPECT_TRUE(book.TakeReleased(2.0, 4, kSensorCovariance).empty());  // handed out once
+}
+
+TEST(PeerBook, MessagesWaitForTheirReleaseTimeAndComeOldestFirst) {
+  PeerBook book(1, {1, 2, 3});
+  book.AddDetection(DetectionBy(2, 7), 0.5);
+  book.AddDetection(DetectionBy(3, 5), 0.3);
+  EXPECT_TRUE(book.TakeReleased(0.2, 10, kSensorCovariance).empty());
+  auto groups = book.TakeReleased(0.4, 10, kSensorCovariance);
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].step, 5);
+  EXPECT_TRUE(groups[0].items[0].we_are_target);
+  book.AddDetection(DetectionBy(3, 6), 0.45);
+  groups = book.TakeReleased(0.6, 10, kSensorCovariance);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].step, 6);
+  EXPECT_EQ(groups[1].step, 7);
+}
+
+TEST(PeerBook, NothingNewerThanTheStepAskedForIsHandedOut) {
+  PeerBook book(1, {1, 2});
+  book.AddDetection(DetectionBy(2, 9), 0.0);
+  EXPECT_TRUE(book.TakeReleased(5.0, 8, kSensorCovariance).empty());
+  EXPECT_EQ(book.TakeReleased(5.0, 9, kSensorCovariance).size(), 1u);
+}
+
+TEST(PeerBook, ADroppedMessageCountsForLockstepButIsNeverFused) {
+  PeerBook book(1, {1, 2});
+  book.AddEstimate(Estimate(2, 3, {1}), -1.0);
+  book.AddDetection(DetectionBy(2, 3), -1.0);
+  EXPECT_TRUE(book.Complete(3));
+  EXPECT_TRUE(book.TakeReleased(100.0, 3, kSensorCovariance).empty());
 }
 
 }  // namespace
