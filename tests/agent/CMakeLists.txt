@@ -9,3 +9,5 @@ swarm_add_test(range_bearing_test SOURCES estimation/range_bearing_test.cpp LIBS
 swarm_add_test(joint_pose_ekf_test SOURCES estimation/joint_pose_ekf_test.cpp LIBS swarm_estimation)
 swarm_add_test(peer_book_test SOURCES peer_book_test.cpp ${PROJECT_SOURCE_DIR}/agent/peer_book.cpp
                LIBS swarm_estimation)
+swarm_add_test(virtual_channel_test SOURCES comms/virtual_channel_test.cpp LIBS swarm_comms)
+swarm_add_test(agent_pipeline_test SOURCES pipeline/agent_pipeline_test.cpp LIBS swarm_agent_pipeline)

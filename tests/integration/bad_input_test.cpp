@@ -53,6 +53,25 @@ TEST(BadInput, MalformedArenaNamesFileAndLine) {
   EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
 }
 
+TEST(BadInput, ImpossibleCommsAreRefusedWithTheirPlace) {
+  const std::string dir = testing::MakeTempDir("swarm-bad-input");
+  const std::string scenario = WriteFile(
+      dir, "bad.pbtxt",
+      "name: \"bad\"\narena_file: \"" SWARM_SCENARIO_DIR "/paper_arena.csv\"\nmode: \"imu\"\n"
+      "robot { id: 1 start { x_m: 0 y_m: 0 } }\n"
+      "comms { partition { start_s: 5 end_s: 9 group_a: 7 } }\n");
+  auto result = testing::RunCommand(Swarm() + " run --scenario " + scenario, 30);
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find(scenario + ":5:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("partition[0]: unknown robot 7"), std::string::npos) << result.output;
+  result = testing::RunCommand(Swarm() + " run --scenario swarm --loss 1.5", 30);
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("--loss must be in [0, 1]"), std::string::npos) << result.output;
+  result = testing::RunCommand(Swarm() + " run --scenario swarm --late-policy later", 30);
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("--late-policy 'later' unknown"), std::string::npos) << result.output;
+}
+
 TEST(BadInput, UnknownFlagAndMode) {
   auto result = testing::RunCommand(Swarm() + " run --no-such-flag", 30);
   EXPECT_EQ(result.exit_code, 2) << result.output;
