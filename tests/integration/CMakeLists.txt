@@ -19,3 +19,9 @@ swarm_add_test(swarm_trial_test SOURCES swarm_trial_test.cpp
 target_compile_definitions(swarm_trial_test PRIVATE SWARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(swarm_trial_test swarm world agent monitor centralized)
 set_tests_properties(swarm_trial_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+
+swarm_add_test(comms_trial_test SOURCES comms_trial_test.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS integration WHOLE)
+target_compile_definitions(comms_trial_test PRIVATE SWARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(comms_trial_test swarm world agent monitor)
+set_tests_properties(comms_trial_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
