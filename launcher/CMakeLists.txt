@@ -1,5 +1,5 @@
 add_library(swarm_launcher_lib STATIC scenario_resolver.cpp process_group.cpp summary.cpp
-            trial_runner.cpp report.cpp)
+            trial_runner.cpp report.cpp sweep.cpp sweep_table.cpp)
 target_include_directories(swarm_launcher_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(swarm_launcher_lib PRIVATE
                            SWARM_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

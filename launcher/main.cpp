@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "common/config/scenario_loader.h"
@@ -16,6 +17,7 @@
 #include "launcher/report.h"
 #include "launcher/scenario_resolver.h"
 #include "launcher/summary.h"
+#include "launcher/sweep.h"
 #include "launcher/trial_runner.h"
 
 namespace {
@@ -27,7 +29,8 @@ constexpr const char* kUsage =
     "usage: swarm <command> [flags]\n"
     "commands:\n"
     "  run    run a scenario's modes one after another and print the comparison table\n"
-    "run 'swarm run --help' for its flags\n";
+    "  sweep  run the comms grid (loss x latency, bursts, late policies) and tabulate it\n"
+    "run 'swarm run --help' or 'swarm sweep --help' for their flags\n";
 
 std::string DefaultOutDir(const std::string& scenario) {
   char stamp[32];
@@ -61,10 +64,11 @@ int Run(int argc, char** argv) {
   flags.Add("--dds-config", &dds_config, "Cyclone DDS config file; empty: built-in loopback");
   flags.Add("--agent-binary", &agent_binary, "agent executable; empty: the one beside swarm");
   flags.Add("--agent-wrapper", &agent_wrapper, "command that runs the agent, by path (e.g. \"/usr/bin/qemu-aarch64\")");
-  double loss = 0.0, latency_ms = 0.0, jitter_ms = 0.0;
+  double loss = 0.0, latency_ms = 0.0, jitter_ms = 0.0, burst_length = 1.0;
   flags.Add("--loss", &loss, "fraction of peer messages lost on every link (overrides the scenario)");
   flags.Add("--latency-ms", &latency_ms, "peer message latency on every link, ms");
   flags.Add("--jitter-ms", &jitter_ms, "peer message latency jitter (uniform +-), ms");
+  flags.Add("--burst-length", &burst_length, "mean loss burst in messages (> 1: Gilbert-Elliott)");
   std::string late_policy;
   flags.Add("--late-policy", &late_policy, "late peer measurements: replay | as-current | drop (default: the scenario's, replay)");
   bool no_record = false;
@@ -80,6 +84,7 @@ int Run(int argc, char** argv) {
   if (flags.WasSet("--loss")) overrides.loss = loss;
   if (flags.WasSet("--latency-ms")) overrides.latency_ms = latency_ms;
   if (flags.WasSet("--jitter-ms")) overrides.jitter_ms = jitter_ms;
+  if (flags.WasSet("--burst-length")) overrides.burst_length = burst_length;
   if (!late_policy.empty()) overrides.late_policy = late_policy;
   overrides.mode = mode;
   overrides.realtime = realtime;
@@ -161,6 +166,34 @@ int Run(int argc, char** argv) {
   return swarm::kExitOk;
 }
 
+int Sweep(int argc, char** argv) {
+  swarm::launcher::SweepOptions options;
+  options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  swarm::FlagSet flags("swarm sweep",
+                       "Runs the scenario over the comms grid and writes sweep.csv, .md, .svg.");
+  flags.Add("--scenario", &options.scenario, "shipped scenario name or a scenario file");
+  flags.Add("--out", &options.out_dir, "sweep folder; empty: runs/sweep-<time>");
+  flags.Add("--mode", &options.mode, "the greedy mode swept (greedy-ci or greedy-naive)");
+  flags.Add("--duration", &options.duration_s, "simulated seconds per cell; 0: as in the scenario");
+  flags.Add("--jobs", &options.jobs, "cells run at once");
+  flags.Add("--cell-timeout", &options.cell_timeout_s, "seconds before a cell is stopped as hung");
+  if (const auto exit_code = flags.ParseOrExitCode(argc, argv, 2)) return *exit_code;
+  if (options.mode != "greedy-ci" && options.mode != "greedy-naive" && options.mode != "greedy") {
+    std::fprintf(stderr, "swarm sweep: --mode must be greedy-ci, greedy-naive or greedy\n");
+    return swarm::kExitBadInput;
+  }
+  if (options.jobs < 1 || options.jobs > 64 || options.duration_s < 0.0) {
+    std::fprintf(stderr, "swarm sweep: --jobs must be in 1..64 and --duration >= 0\n");
+    return swarm::kExitBadInput;
+  }
+  if (options.out_dir.empty()) options.out_dir = DefaultOutDir("sweep");
+  options.swarm_binary = BinDir() + "/swarm";
+  const auto cells = swarm::launcher::DefaultSweepCells(options.mode);
+  std::printf("swarm sweep: %zu cells of '%s', %d at a time, into %s\n", cells.size(),
+              options.scenario.c_str(), options.jobs, options.out_dir.c_str());
+  return swarm::launcher::RunSweep(options, cells);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,6 +204,7 @@ int main(int argc, char** argv) {
   swarm::InstallStopSignalHandlers();
   const std::string command = argv[1];
   if (command == "run") return Run(argc, argv);
+  if (command == "sweep") return Sweep(argc, argv);
   std::fprintf(stderr, "swarm: unknown command '%s'\n%s", command.c_str(), kUsage);
   return swarm::kExitBadInput;
 }

@@ -144,6 +144,13 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     }
     faults.set_jitter_ms(*overrides.jitter_ms);
   }
+  if (overrides.burst_length) {
+    if (!(*overrides.burst_length >= 0.0 && *overrides.burst_length <= 1e6)) {
+      result.error = "--burst-length must be in [0, 1e6] messages";
+      return result;
+    }
+    faults.set_burst_length(*overrides.burst_length);
+  }
   if (overrides.late_policy) {
     const std::string& policy = *overrides.late_policy;
     config::Comms& comms = *s.mutable_comms();

@@ -19,6 +19,7 @@ struct ScenarioOverrides {
   std::optional<double> loss;
   std::optional<double> latency_ms;
   std::optional<double> jitter_ms;
+  std::optional<double> burst_length;
   std::optional<std::string> late_policy;  // replay | as-current | drop
 };
 
