@@ -1,0 +1,1 @@
+swarm_add_test(sweep_table_test SOURCES sweep_table_test.cpp LIBS swarm_launcher_lib)
