@@ -127,6 +127,21 @@ std::string FormatTable(const nlohmann::ordered_json& summary) {
                   Cell(entry["nees_mean"], "%.2f").c_str(), Cell(entry["eta_percent"], "%.1f").c_str(),
                   Cell(entry["wall_s"], "%.1f").c_str(), band.c_str());
     table += line;
+    const bool greedy = mode.rfind("greedy", 0) == 0;
+    if (greedy && entry.contains("comms") && entry["comms"].value("sent", int64_t{0}) > 0) {
+      const auto& c = entry["comms"];
+      const int64_t sent = c.value("sent", int64_t{0});
+      std::snprintf(line, sizeof(line),
+                    "%-13s comms: %lld sent, %lld dropped (%.1f %%), %lld delayed, %lld late fused, "
+                    "%lld too old\n",
+                    mode.c_str(), static_cast<long long>(sent),
+                    static_cast<long long>(c.value("dropped", int64_t{0})),
+                    100.0 * static_cast<double>(c.value("dropped", int64_t{0})) / static_cast<double>(sent),
+                    static_cast<long long>(c.value("delayed", int64_t{0})),
+                    static_cast<long long>(c.value("late_fused", int64_t{0})),
+                    static_cast<long long>(c.value("too_old", int64_t{0})));
+      table += line;
+    }
   }
   return table;
 }
