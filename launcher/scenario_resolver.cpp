@@ -122,34 +122,28 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     }
     s.mutable_timing()->set_rate(*overrides.rate);
   }
+  // The global link faults: each flag checked against its range, then applied.
   config::LinkFaults& faults = *s.mutable_comms()->mutable_faults();
-  if (overrides.loss) {
-    if (!(*overrides.loss >= 0.0 && *overrides.loss <= 1.0)) {
-      result.error = "--loss must be in [0, 1]";
+  struct FaultFlag {
+    const std::optional<double>& value;
+    double max;
+    const char* what;
+    void (config::LinkFaults::*set)(double);
+  };
+  for (const FaultFlag& flag : {
+           FaultFlag{overrides.loss, 1.0, "--loss must be in [0, 1]", &config::LinkFaults::set_loss},
+           FaultFlag{overrides.latency_ms, 60000.0, "--latency-ms must be in [0, 60000]",
+                     &config::LinkFaults::set_latency_ms},
+           FaultFlag{overrides.jitter_ms, 60000.0, "--jitter-ms must be in [0, 60000]",
+                     &config::LinkFaults::set_jitter_ms},
+           FaultFlag{overrides.burst_length, 1e6, "--burst-length must be in [0, 1e6] messages",
+                     &config::LinkFaults::set_burst_length}}) {
+    if (!flag.value) continue;
+    if (!(*flag.value >= 0.0 && *flag.value <= flag.max)) {
+      result.error = flag.what;
       return result;
     }
-    faults.set_loss(*overrides.loss);
-  }
-  if (overrides.latency_ms) {
-    if (!(*overrides.latency_ms >= 0.0 && *overrides.latency_ms <= 60000.0)) {
-      result.error = "--latency-ms must be in [0, 60000]";
-      return result;
-    }
-    faults.set_latency_ms(*overrides.latency_ms);
-  }
-  if (overrides.jitter_ms) {
-    if (!(*overrides.jitter_ms >= 0.0 && *overrides.jitter_ms <= 60000.0)) {
-      result.error = "--jitter-ms must be in [0, 60000]";
-      return result;
-    }
-    faults.set_jitter_ms(*overrides.jitter_ms);
-  }
-  if (overrides.burst_length) {
-    if (!(*overrides.burst_length >= 0.0 && *overrides.burst_length <= 1e6)) {
-      result.error = "--burst-length must be in [0, 1e6] messages";
-      return result;
-    }
-    faults.set_burst_length(*overrides.burst_length);
+    (faults.*flag.set)(*flag.value);
   }
   if (overrides.late_policy) {
     const std::string& policy = *overrides.late_policy;
