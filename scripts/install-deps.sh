@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev                         # benchmarks
   nodejs                                   # MCAP validator, Foxglove schemas (install-npm.sh)
   chromium                                 # the report's browser test (headless)
+  iproute2 nftables                        # the namespaced-network trial (deploy/netns/)
 )
 
 # npm: Debian's package, unless the installed nodejs bundles it (NodeSource builds do).
