@@ -167,10 +167,10 @@ trap cleanup EXIT
 trap 'echo "netns-trial: interrupted" >&2; exit 130' INT
 trap 'echo "netns-trial: terminated" >&2; exit 143' TERM
 
-add_ns() {
-  ip netns add "$1"
+add_ns() {  # explicit returns: set -e does not hold in a function called from `||`
+  ip netns add "$1" || return 1
   created_ns+=("$1")
-  ip -n "$1" link set lo up
+  ip -n "$1" link set lo up || return 1
 }
 
 # --- can this machine do it at all? (a scratch namespace; also the netem probe) ----------
@@ -293,12 +293,13 @@ apply_faults() {
   done
 }
 
-counter_packets() {  # namespace-or-root family table counter
-  local ns=$1; shift
+counter_value() {  # packets|bytes namespace-or-root family table counter
+  local what=$1 ns=$2; shift 2
   local cmd=(nft list counter "$@")
   [ "$ns" = root ] || cmd=(ip netns exec "$ns" "${cmd[@]}")
-  "${cmd[@]}" | awk '/packets/ { for (i = 1; i <= NF; i++) if ($i == "packets") print $(i + 1) }'
+  "${cmd[@]}" | awk -v what="$what" '/packets/ { for (i = 1; i <= NF; i++) if ($i == what) print $(i + 1) }'
 }
+counter_packets() { counter_value packets "$@"; }
 reset_counters() {
   ip netns exec "$bridge_ns" nft reset counters table bridge swarm_faults >/dev/null
   nft reset counters table inet "$watch_table" >/dev/null
@@ -355,7 +356,7 @@ run_trial() {  # name, extra swarm flags...
   rm -rf "${dir:?}"
   # The launcher bounds each mode itself; this bounds the whole command (TERM, then KILL).
   local limit_s
-  limit_s=$(awk -v d="$duration_s" 'BEGIN { printf "%d", 180 + d * 4 }')
+  limit_s=$(awk -v d="$duration_s" 'BEGIN { printf "%d", 150 + d }')
   reset_counters
   local tx_before
   tx_before=$(eth_tx)
@@ -397,13 +398,24 @@ run_trial() {  # name, extra swarm flags...
   dds=$(counter_packets "$bridge_ns" bridge swarm_faults udp_dds_ports)
   peer=$(counter_packets "$bridge_ns" bridge swarm_faults udp_peer)
   dropped=$(counter_packets "$bridge_ns" bridge swarm_faults udp_dropped)
+  local peer_kb
+  peer_kb=$(( $(counter_value bytes "$bridge_ns" bridge swarm_faults udp_peer) / 1000 ))
+  local shaped=""
+  if [ "$name" = faulty ] && [ -n "$rate_kbit" ]; then
+    local i sent=0 tbf_dropped=0 stats
+    for i in $(seq 1 "$agent_hosts"); do
+      stats=$(tc -n "$(host_ns "$i")" -s qdisc show dev swarm0 | awk '/^qdisc tbf/ { getline; print $4, $7 }' | tr -d ',)')
+      sent=$(( sent + ${stats% *} )); tbf_dropped=$(( tbf_dropped + ${stats#* } ))
+    done
+    shaped="; tbf: $sent packets sent, $tbf_dropped dropped (queue over 100 ms)"
+  fi
   local rmse
   rmse=$(mean_rmse "$dir/summary.json" "$mode")
   echo "netns-trial: $name: $wall s wall; mean RMSE over non-anchor robots $rmse m"
   echo "netns-trial: $name: processes: $placement"
-  echo "netns-trial: $name: bridge: $fwd UDP packets forwarded ($dds to DDS ports), $peer agent-host to agent-host, $dropped dropped$(
+  echo "netns-trial: $name: bridge: $fwd UDP packets forwarded ($dds to DDS ports), $peer agent-host to agent-host ($peer_kb kB: $(awk -v b="$peer_kb" -v d="$duration_s" -v h="$agent_hosts" 'BEGIN { printf "%.0f", b * 8 / d / h }') kbit per simulated second per agent host), $dropped dropped by nftables$(
     [ "$loss_percent" -eq 0 ] || [ "$dropped" -eq 0 ] || awk -v d="$dropped" -v f="$fwd" -v p="$peer" -v s="$loss_scope" \
-      'BEGIN { printf " (%.1f %% of the %s)", 100 * d / (s == "all" ? f : p + 0), s == "all" ? "forwarded" : "peer packets" }')"
+      'BEGIN { printf " (%.1f %% of the %s)", 100 * d / (s == "all" ? f : p + 0), s == "all" ? "forwarded" : "peer packets" }')$shaped"
   echo "netns-trial: $name: root namespace, non-lo egress: $leaks_net packets of the test network, $leaks_dds to DDS ports, $leaks_spdp to the SPDP group; the non-lo interfaces sent $(( $(eth_tx) - tx_before )) packets meanwhile (anyone's: the machine is shared)"
   if [ "$leaks_net" -ne 0 ] || [ "$leaks_dds" -ne 0 ] || [ "$leaks_spdp" -ne 0 ]; then
     echo "netns-trial: FAIL: DDS-like traffic left the root namespace during the trial (see the counters above)"

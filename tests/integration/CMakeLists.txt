@@ -27,10 +27,11 @@ add_dependencies(comms_trial_test swarm world agent monitor)
 set_tests_properties(comms_trial_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 
 # The trial on a namespaced test network with kernel-made loss (deploy/netns/, issue 4). Needs
-# root, iproute2 and nftables; skips (77, reason printed) without them. About 2 minutes here;
-# serial: the lossy lockstep trial wants both cores.
+# root, iproute2 and nftables; skips (77, reason printed) without them. About 2 minutes here.
+# The script bounds each trial (150 s + its duration), so it ends and cleans up before CTest's
+# timeout could kill it. Serial: the lossy lockstep trial wants both cores.
 add_test(NAME netns_lossy_trial_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh ${CMAKE_BINARY_DIR}/bin
                  ${CMAKE_CURRENT_BINARY_DIR}/netns_trial)
 set_tests_properties(netns_lossy_trial_test PROPERTIES
-                     LABELS "integration;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 420)
+                     LABELS "integration;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 900)
