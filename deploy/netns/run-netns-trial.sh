@@ -5,7 +5,7 @@
 #   deploy/netns/run-netns-trial.sh [--loss-percent P] [--loss-scope peers|all]
 #       [--latency-ms MS] [--jitter-ms MS] [--kernel-delay-ms MS] [--rate-kbit R]
 #       [--scenario S] [--mode M] [--robots N] [--agent-hosts K] [--duration S] [--seed N]
-#       [--baseline] [--max-rmse-ratio X] [--bin DIR] [--out DIR]
+#       [--baseline] [--max-rmse-ratio X] [--bin DIR] [--out DIR] [-- SWARM_RUN_FLAGS...]
 #
 # The network, all of it made by this script and removed when it ends (also on failure,
 # Ctrl-C or SIGTERM; names carry the prefix gs<pid> so parallel runs never collide):
@@ -29,6 +29,7 @@
 #                    not, the script says so and stops (exit 2): use --latency-ms.
 # --rate-kbit R      tbf rate limit on each agent host's uplink for its traffic to other agent
 #                    hosts (htb classifies by destination, tbf shapes the peer class).
+# -- FLAGS           passed to every `swarm run` (e.g. -- --realtime --rate 2).
 # --baseline         first runs the same trial on the same network without any fault (no loss,
 #                    no delay, no rate limit), then the faulty one, and compares the mean RMSE
 #                    over the non-anchor robots; --max-rmse-ratio X fails (exit 1) above X.
@@ -53,10 +54,11 @@ seed=1
 baseline=0
 max_ratio=""
 out=""
-usage() { sed -n '2,37p' "$0"; }
+extra_flags=()
+usage() { sed -n '2,38p' "$0"; }
 bad() { echo "netns-trial: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
-  [ $# -ge 2 ] || case "$1" in --baseline|-h|--help) ;; *) bad "$1 needs a value" ;; esac
+  [ $# -ge 2 ] || case "$1" in --baseline|-h|--help|--) ;; *) bad "$1 needs a value" ;; esac
   case "$1" in
     --loss-percent) loss_percent=$2; shift ;;
     --loss-scope) loss_scope=$2; shift ;;
@@ -75,6 +77,7 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift ;;
     --out) out=$2; shift ;;
     -h|--help) usage; exit 0 ;;
+    --) shift; extra_flags=("$@"); break ;;
     *) bad "unknown argument '$1' (see --help)" ;;
   esac
   shift
@@ -364,7 +367,7 @@ run_trial() {  # name, extra swarm flags...
   ip netns exec "$world_ns" timeout -k 15 "$limit_s" "$bin/swarm" run --scenario "$scenario" \
     --mode "$mode" --robots "$robots" --duration "$duration_s" --seed "$seed" --out "$dir" \
     --dds-config "$here/cyclonedds-netns.xml" --no-record --quiet \
-    --agent-wrapper "$here/agent-netns-exec.sh $hosts_map" "$@" >"$out/$name.txt" 2>&1 &
+    --agent-wrapper "$here/agent-netns-exec.sh $hosts_map" ${extra_flags[@]+"${extra_flags[@]}"} "$@" >"$out/$name.txt" 2>&1 &
   trial_pid=$!
   placement=""
   local placed=0 launcher="" status=0
