@@ -85,6 +85,7 @@ done
 is_uint() { [[ $1 =~ ^[0-9]+$ ]]; }
 is_number() { [[ $1 =~ ^[0-9]+([.][0-9]+)?$ ]]; }
 is_uint "$loss_percent" && [ "$loss_percent" -le 100 ] || bad "--loss-percent: an integer 0..100, not '$loss_percent'"
+[[ "$mode" =~ ^[a-z-]+$ ]] && [ "$mode" != all ] || bad "--mode: one mode (e.g. greedy-ci), not '$mode'"
 [ "$loss_scope" = peers ] || [ "$loss_scope" = all ] || bad "--loss-scope: peers or all, not '$loss_scope'"
 is_uint "$robots" && [ "$robots" -ge 1 ] && [ "$robots" -le 60 ] || bad "--robots: 1..60, not '$robots'"
 [ -n "$agent_hosts" ] || agent_hosts=$robots
@@ -102,7 +103,7 @@ skip() { echo "netns-trial: SKIP: $*"; exit 77; }
 command -v ip >/dev/null || skip "ip (iproute2) not installed"
 command -v nft >/dev/null || skip "nft not installed (apt-get install nftables; scripts/install-deps.sh does)"
 command -v tc >/dev/null || skip "tc (iproute2) not installed"
-for exe in swarm world agent monitor; do
+for exe in swarm world agent monitor $([ "$mode" != centralized ] || echo centralized); do
   [ -x "$bin/$exe" ] || { echo "netns-trial: $bin/$exe missing (build the release preset)" >&2; exit 1; }
 done
 [ -n "$out" ] || out=$(mktemp -d /tmp/greedy-swarm-netns.XXXXXX)
@@ -310,32 +311,38 @@ reset_counters() {
 eth_tx() { awk -F'[: ]+' '$2 != "lo" && NF > 10 && $2 !~ /Inter|face/ { sum += $12 } END { print sum + 0 }' /proc/net/dev; }
 
 # The trial's processes and their namespaces, checked once while all of them run: every
-# child of the launcher must be in one of our namespaces, world and monitor in h0, each agent
-# in the host its robot was assigned.
-check_placement() {  # launcher pid; prints problems, returns 1 on any
-  local launcher=$1 bad=0 pid name ns want id
+# child of the launcher must be in one of our namespaces, world, monitor (and centralized) in
+# h0, each agent in the host its robot was assigned. Returns 0 ok, 1 misplaced (printed), 2 not
+# all there yet (an agent's wrapper has not exec'd it, or the world is not spawned yet).
+[ "$mode" = centralized ] && expected_children=3 || expected_children=$((robots + 2))
+check_placement() {  # launcher pid
+  local launcher=$1 bad=0 count=0 pid name ns want id
   local children
   children=$(ps -o pid= --ppid "$launcher" || true)
+  local found=""
   for pid in $children; do
     name=$(cat "/proc/$pid/comm" 2>/dev/null) || continue
     ns=$(ip netns identify "$pid" 2>/dev/null || true)
+    id=""
     case "$name" in
-      world|monitor) want=$world_ns ;;
+      world|monitor|centralized) want=$world_ns ;;
       agent)
         id=$(tr '\0' '\n' <"/proc/$pid/cmdline" | awk 'prev == "--id" { print; exit } { prev = $0 }')
         want=$(awk -v id="$id" '$1 == id { print $2 }' "$hosts_map") ;;
-      *) want="" ;;
+      *) return 2 ;;
     esac
+    count=$((count + 1))
     if [ -z "$ns" ] || [[ "$ns" != "$prefix-"* ]]; then
       echo "netns-trial: FAIL: $name (pid $pid) is not in a test namespace (in: ${ns:-root or unnamed})"; bad=1
-    elif [ -n "$want" ] && [ "$ns" != "$want" ]; then
-      echo "netns-trial: FAIL: $name (pid $pid) is in $ns, expected $want"; bad=1
+    elif [ "$ns" != "$want" ]; then
+      echo "netns-trial: FAIL: $name${id:+ $id} (pid $pid) is in $ns, expected $want"; bad=1
     else
-      placement+="$name${id:+ $id}@${ns#"$prefix-"} "
+      found+="$name${id:+ $id}@${ns#"$prefix-"} "
     fi
-    id=""
   done
-  return $bad
+  [ $bad -eq 0 ] || return 1
+  [ $count -ge "$expected_children" ] || return 2
+  placement=$found
 }
 
 # Mean RMSE over the robots that are not anchors, from summary.json (jq-free: the launcher
@@ -370,14 +377,15 @@ run_trial() {  # name, extra swarm flags...
     --agent-wrapper "$here/agent-netns-exec.sh $hosts_map" ${extra_flags[@]+"${extra_flags[@]}"} "$@" >"$out/$name.txt" 2>&1 &
   trial_pid=$!
   placement=""
-  local placed=0 launcher="" status=0
+  local placed=0 launcher="" status=0 check
   while kill -0 "$trial_pid" 2>/dev/null; do
     sleep 0.5
     if [ $placed -eq 0 ]; then
-      [ -n "$launcher" ] || launcher=$(ps -o pid= --ppid "$trial_pid" | head -n1 | tr -d ' ')
-      if [ -n "$launcher" ] && [ "$(ps -o pid= --ppid "$launcher" | wc -l)" -ge $((robots + 2)) ]; then
-        sleep 0.5  # the world is spawned last; let every wrapper exec its agent
-        if check_placement "$launcher"; then placed=1; else placed=2; fi
+      [ -n "$launcher" ] || launcher=$(ps -o pid= --ppid "$trial_pid" | head -n1 | tr -d " " || true)
+      if [ -n "$launcher" ]; then
+        check=0
+        check_placement "$launcher" || check=$?
+        [ $check -eq 2 ] || placed=$(( check == 0 ? 1 : 2 ))
       fi
     fi
   done
