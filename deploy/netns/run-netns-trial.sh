@@ -15,7 +15,8 @@
 #                hosts (default K = robots: one robot per host, every peer message crosses
 #                the bridge; agents sharing a host talk over that host's own stack, no faults)
 # Every host's only link is a veth end named swarm0; deploy/netns/cyclonedds-netns.xml binds
-# Cyclone to it (SPDP multicast on the bridge, data unicast). No namespace has a route or link
+# Cyclone to it (SPDP multicast on the bridge, data unicast, quicker loss recovery than Cyclone's
+# defaults: see the file). No namespace has a route or link
 # to the root namespace: nothing can reach eth0. The script checks it anyway (see the end).
 #
 # --loss-percent P   nftables on the bridge's forward hook drops P % of UDP packets, at random
@@ -24,9 +25,10 @@
 #                    robot-to-robot radio; all: every forwarded UDP packet, also the world's
 #                    sensor frames, the lockstep reports and the monitor's data.
 # --latency-ms, --jitter-ms   passed to `swarm run`: the agents' own latency injection.
-# --kernel-delay-ms MS        netem delay on every agent host's link, where the kernel has netem
-#                    (probed with a real `tc qdisc add ... netem` in a scratch namespace); where
-#                    not, the script says so and stops (exit 2): use --latency-ms.
+# --kernel-delay-ms MS        netem delay on every bridge port toward an agent host (each packet
+#                    into an agent host waits MS), where the kernel has netem (probed with a real
+#                    `tc qdisc add ... netem` in a scratch namespace); where not, the script says
+#                    so and stops (exit 2): use --latency-ms.
 # --rate-kbit R      tbf rate limit on each agent host's uplink for its traffic to other agent
 #                    hosts (htb classifies by destination, tbf shapes the peer class).
 # -- FLAGS           passed to every `swarm run` (e.g. -- --realtime --rate 2).
@@ -55,7 +57,7 @@ baseline=0
 max_ratio=""
 out=""
 extra_flags=()
-usage() { sed -n '2,38p' "$0"; }
+usage() { sed -n '2,39p' "$0"; }
 bad() { echo "netns-trial: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   [ $# -ge 2 ] || case "$1" in --baseline|-h|--help|--) ;; *) bad "$1 needs a value" ;; esac
