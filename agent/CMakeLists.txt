@@ -5,9 +5,15 @@ add_library(swarm_agent_pipeline STATIC pipeline/agent_mode.cpp pipeline/agent_p
 target_include_directories(swarm_agent_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_agent_pipeline PUBLIC swarm_estimation swarm_mapping PRIVATE swarm_warnings)
 
-# The process: DDS adapters around the pipeline.
-add_executable(agent main.cpp agent_node.cpp agent_messages.cpp scenario_options.cpp peer_book.cpp)
-target_link_libraries(agent PRIVATE swarm_agent_pipeline swarm_dds swarm_config swarm_process spdlog::spdlog
+# Robot mode's pure parts (stream screening, stall decisions, dead reckoning), tested alone.
+add_library(swarm_robot_mode STATIC frame_screen.cpp stall_monitor.cpp dead_reckoning.cpp)
+target_include_directories(swarm_robot_mode PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_robot_mode PUBLIC swarm_estimation swarm_msgs PRIVATE swarm_warnings)
+
+# The process: DDS adapters around the pipeline (lockstep trial loop and robot mode).
+add_executable(agent main.cpp agent_node.cpp robot_node.cpp agent_messages.cpp scenario_options.cpp
+               peer_book.cpp)
+target_link_libraries(agent PRIVATE swarm_agent_pipeline swarm_robot_mode swarm_dds swarm_config swarm_process spdlog::spdlog
                       swarm_warnings)
 
 # The centralized reference (one joint EKF over all robots), a process of its own.

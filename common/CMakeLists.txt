@@ -8,7 +8,7 @@ add_subdirectory(dds)
 add_subdirectory(config)
 add_subdirectory(mcap)
 
-# Process plumbing shared by every executable: flags, signals, exit codes.
-add_library(swarm_process STATIC process/flags.cpp process/stop_signal.cpp)
+# Process plumbing shared by every executable: flags, signals, exit codes, systemd notify.
+add_library(swarm_process STATIC process/flags.cpp process/stop_signal.cpp process/sd_notify.cpp)
 target_include_directories(swarm_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_process PRIVATE swarm_warnings)

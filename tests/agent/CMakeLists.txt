@@ -9,3 +9,6 @@ swarm_add_test(range_bearing_test SOURCES estimation/range_bearing_test.cpp LIBS
 swarm_add_test(joint_pose_ekf_test SOURCES estimation/joint_pose_ekf_test.cpp LIBS swarm_estimation)
 swarm_add_test(peer_book_test SOURCES peer_book_test.cpp ${PROJECT_SOURCE_DIR}/agent/peer_book.cpp
                LIBS swarm_estimation)
+swarm_add_test(stall_monitor_test SOURCES stall_monitor_test.cpp LIBS swarm_robot_mode)
+swarm_add_test(dead_reckoning_test SOURCES dead_reckoning_test.cpp LIBS swarm_robot_mode)
+swarm_add_test(frame_screen_test SOURCES frame_screen_test.cpp LIBS swarm_robot_mode)
