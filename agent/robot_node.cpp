@@ -136,10 +136,13 @@ int RunRobotNode(const RobotNodeOptions& options) {
   dds::PublishStatus(io.status, swarm_msg_ROLE_AGENT, id, swarm_msg_STATE_READY, -1, 0.0);
   notifier.Ready();
   spdlog::info("agent {} ready (robot mode): mode {}, run {}, start ({:.3f}, {:.3f}, {:.3f}), "
-               "stall after {:.2f} s: {} (dead reckoning up to {:.1f} s), systemd notify {}{}",
+               "stall after {:.2f} s: {}, systemd notify {}{}",
                id, AgentModeName(options.mode), options.run_id, start[kX], start[kY],
-               start[kTheta], options.stall.stall_after_s, StallPolicyName(options.stall.policy),
-               options.stall.max_predict_s, notifier.enabled() ? "on" : "off",
+               start[kTheta], options.stall.stall_after_s,
+               options.stall.policy == StallPolicy::kPredict
+                   ? fmt::format("predict (dead reckoning up to {:.1f} s)", options.stall.max_predict_s)
+                   : std::string("hold"),
+               notifier.enabled() ? "on" : "off",
                notifier.watchdog_interval().count() > 0
                    ? fmt::format(", watchdog {:.1f} s",
                                  1e-6 * static_cast<double>(notifier.watchdog_interval().count()))
@@ -172,7 +175,7 @@ int RunRobotNode(const RobotNodeOptions& options) {
     if (!verdict.accepted()) {
       // One line per reason: a faulty driver repeats its fault at 30 Hz.
       if (screen.rejected(verdict.rejection) == 1) {
-        spdlog::warn("agent {}: refused a {} sensor frame (step {}, last {}); further ones are "
+        spdlog::warn("agent {}: refused a sensor frame: {} (step {}, last {}); further ones are "
                      "only counted", id, FrameRejectionName(verdict.rejection), frame.sample.step,
                      last_step);
       }
