@@ -6,13 +6,19 @@
 // cleanly on SIGTERM. Everything is bounded: the agent is killed if it outlives the test.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <regex>
@@ -56,6 +62,42 @@ struct RobotRun {
   double gap_end_s = 0.0;    // and of the first after
   double pre_gap_y_m = 0.0;  // the agent's estimate right after the last frame before the gap
   double pre_gap_trace = 0.0;
+  std::vector<std::string> notifications;  // what the agent told "systemd", in order
+};
+
+// Stands in for systemd: an abstract unix datagram socket named in the child's NOTIFY_SOCKET.
+class NotifyCollector {
+ public:
+  explicit NotifyCollector(const std::string& name) : name_("@" + name) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::memcpy(address.sun_path + 1, name.data(), name.size());
+    const auto length =
+        static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+    if (fd_ >= 0 && ::bind(fd_, reinterpret_cast<const sockaddr*>(&address), length) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~NotifyCollector() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool bound() const { return fd_ >= 0; }
+  const std::string& name() const { return name_; }
+  void Drain(std::vector<std::string>* into) {
+    pollfd waiting{fd_, POLLIN, 0};
+    while (fd_ >= 0 && ::poll(&waiting, 1, 0) == 1) {
+      char buffer[256];
+      const ssize_t n = ::recv(fd_, buffer, sizeof(buffer), 0);
+      if (n <= 0) return;
+      into->emplace_back(buffer, static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  std::string name_;
+  int fd_ = -1;
 };
 
 // The agent as a child process, its output in a file; killed on destruction if still running.
@@ -156,10 +198,18 @@ RobotRun RunRobotAgent(const std::string& policy) {
   dds::Writer<swarm_msg_SensorFrame> frames(participant, frame_topic);
   dds::Reader<swarm_msg_PoseEstimate> estimates(participant, estimate_topic);
 
+  // The child inherits this environment: a 1 s watchdog, so it pings every 0.5 s.
+  NotifyCollector systemd(run_id);
+  if (!systemd.bound()) return run;
+  ::setenv("NOTIFY_SOCKET", systemd.name().c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "1000000", 1);
+  ::unsetenv("WATCHDOG_PID");
   Child agent({SWARM_BIN_DIR "/agent", "--robot", "--id", std::to_string(kRobotId), "--mode",
                "greedy", "--scenario", SWARM_SCENARIO_DIR "/paper.pbtxt", "--run-id", run_id,
                "--stall-after", std::to_string(kStallAfterS), "--stall-policy", policy},
               log_path);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
   if (!agent.started()) return run;
   const auto matched_by = Clock::now() + std::chrono::seconds(30);
   while ((frames.MatchedReaders() < 1 || estimates.MatchedWriters() < 1) &&
@@ -171,6 +221,7 @@ RobotRun RunRobotAgent(const std::string& policy) {
   const auto stream_start = Clock::now();
   const auto wall_s = [&] { return Seconds(Clock::now() - stream_start).count(); };
   const auto collect = [&] {
+    systemd.Drain(&run.notifications);
     estimates.TakeEach([&](const swarm_msg_PoseEstimate& msg) {
       if (msg.robot_id == kRobotId) run.estimates.push_back({wall_s(), msg});
     });
@@ -250,6 +301,15 @@ void ExpectCommonBehaviour(const RobotRun& run) {
     longest_gap_s = std::max(longest_gap_s, std::stod((*it)[1].str()));
   }
   EXPECT_GT(longest_gap_s, kGapS - 0.2);
+
+  // The notify protocol: ready first, watchdog pings while running (the run lasts about 4 s,
+  // at 0.5 s per ping), the stall as STATUS, stopping last.
+  ASSERT_FALSE(run.notifications.empty());
+  EXPECT_EQ(run.notifications.front(), "READY=1");
+  EXPECT_EQ(run.notifications.back(), "STOPPING=1");
+  EXPECT_GE(std::count(run.notifications.begin(), run.notifications.end(), "WATCHDOG=1"), 4);
+  EXPECT_GE(std::count(run.notifications.begin(), run.notifications.end(),
+                       "STATUS=sensor stream stalled"), 1);
 
   // Counted refusals (done line).
   EXPECT_NE(run.log.find("duplicate 1, out of order 1, non-finite 1"), std::string::npos);
