@@ -13,6 +13,7 @@
 #                robot, any scored sample), of each robot's error metrics in summary.json
 #                (peak, RMSE, final; heading as rad), default 0.001 m; the counts (fused,
 #                gated, rejected, samples, last step) must be equal. Seen here: 3e-13 m.
+#                (A robot's t = 0 sample may be missing from one run: see below.)
 # Every robot's agent is emulated (the launcher's --agent-binary/--agent-wrapper). Exits 0 on a
 # match, 1 on a mismatch or failure, 77 (CTest's SKIP_RETURN_CODE) when the cross compiler or
 # qemu is missing: scripts/install-cross-deps.sh installs them.
@@ -88,14 +89,22 @@ run_trial native
 run_trial aarch64 --agent-binary "$agent" --agent-wrapper "$wrapper"
 grep -h "done at step" "$out"/aarch64/greedy/logs/agent_*.log | sed 's/^/cross-trial: aarch64 /'
 
-# Compare the scored samples (errors.csv: one line per robot per scored step, same order in
-# both runs since both runs are lockstep with the same seed) and each robot's RMSE.
-awk -F, -v tol="$tolerance_m" '
+# Compare the scored samples (errors.csv: one line per robot per scored step; both runs are
+# lockstep with the same seed, so every scored step must match). One exception, counted and
+# printed: a robot's very first sample (t = 0) may be absent from either run. The monitor is
+# ready once it has matched every agent's estimate writer, but an agent's writer can still be
+# discovering the monitor's reader when it publishes step 0, and that one sample is then not
+# delivered. It happens in native-only runs too (a startup race of the trial, not of the
+# emulation); only the t = 0 row can be affected, because the world's first frame is what
+# makes an agent publish.
+startup_missing=$out/startup_missing.txt
+awk -F, -v tol="$tolerance_m" -v startup_file="$startup_missing" '
   FNR == 1 { next }
   NR == FNR { key[$1 "," $2] = $0; n_native++; next }
   {
     k = $1 "," $2
-    if (!(k in key)) { missing++; next }
+    seen[k] = 1
+    if (!(k in key)) { if ($1 + 0 == 0) { startup++; startup_robot[$2] = 1 } else missing++; next }
     split(key[k], a, ",")
     n++
     for (c = 6; c <= 7; c++) { d = $c - a[c]; if (d < 0) d = -d; if (d > dxy) dxy = d }
@@ -104,9 +113,14 @@ awk -F, -v tol="$tolerance_m" '
     se_native[$2] += a[9] * a[9]; se_cross[$2] += $9 * $9; count[$2]++
   }
   END {
-    printf "cross-trial: %d scored samples compared (native %d), %d differ in the printed digits, %d missing\n", n, n_native, differ, missing
+    for (k in key) if (!(k in seen)) {
+      split(k, p, ","); if (p[1] + 0 == 0) { startup++; startup_robot[p[2]] = 1 } else missing++
+    }
+    robots = ""; for (r in startup_robot) robots = robots " " r
+    print robots > startup_file
+    printf "cross-trial: %d scored samples compared, %d differ in the printed digits, %d missing, %d t=0 samples in only one run (startup race)\n", n, differ, missing, startup
     printf "cross-trial: largest estimate difference: %.6f m (x/y), %.6f rad (heading)\n", dxy, dth
-    bad = (n == 0 || n != n_native || missing > 0 || dxy > tol || dth > tol)
+    bad = (n == 0 || missing > 0 || dxy > tol || dth > tol)
     for (r in count) {
       rn = sqrt(se_native[r] / count[r]); rc = sqrt(se_cross[r] / count[r]); d = rn - rc; if (d < 0) d = -d
       printf "cross-trial: robot %s RMSE native %.5f m, aarch64 %.5f m, difference %.6f m\n", r, rn, rc, d
@@ -116,10 +130,16 @@ awk -F, -v tol="$tolerance_m" '
     exit bad
   }' "$out/native/greedy/errors.csv" "$out/aarch64/greedy/errors.csv"
 # summary.json at full precision: pretty-printed alike, so compare line by line (wall times
-# aside): counts exactly, metrics within the tolerance.
-paste -d'\t' "$out/native/summary.json" "$out/aarch64/summary.json" | awk -F'\t' -v tol="$tolerance_m" '
+# aside): counts exactly, metrics within the tolerance. For a robot whose t = 0 sample is in
+# only one run, its sample count and effective-sample count may differ (by that one sample).
+paste -d'\t' "$out/native/summary.json" "$out/aarch64/summary.json" | awk -F'\t' -v tol="$tolerance_m" -v startup=" $(cat "$startup_missing") " '
   function value(line) { sub(/^[^:]*: */, "", line); sub(/,$/, "", line); return line }
   $1 ~ /"wall_s"/ { next }
+  $1 ~ /^        "[0-9]+": \{/ { robot = $1; gsub(/[^0-9]/, "", robot) }
+  $1 ~ /"(samples|nees_effective_samples)"/ && index(startup, " " robot " ") > 0 {
+    if ($1 ~ /"samples"/ && (value($1) - value($2)) ^ 2 != 1) { printf "cross-trial: summary samples of robot %s: %s vs %s\n", robot, value($1), value($2); bad = 1 }
+    next
+  }
   $1 ~ /: -?[0-9]/ || $1 ~ /^ *-?[0-9][-+.eE0-9]*,?$/ {  # "key": number, or an array element
     a = value($1); b = value($2); d = a - b; if (d < 0) d = -d
     name = $1; sub(/^ *"/, "", name); sub(/".*/, "", name)
