@@ -69,13 +69,23 @@ aarch64-linux-gnu-gcc -shared -fPIC -O2 -Wall -Wextra -o "$shim" "$repo/deploy/q
 # No -L: with the cross loader every pthread_create hung; the multiarch loader works.
 wrapper="$qemu -E LD_PRELOAD=$shim"
 
+# The paper scenario with a longer startup wait: an emulated agent needs seconds to load its
+# libraries under qemu, more than 20 s (the default) when the machine is busy. Lockstep results
+# do not depend on it.
+scenario=$out/paper-cross.pbtxt
+sed "s|^arena_file: \"paper_arena.csv\"|arena_file: \"$repo/scenarios/paper_arena.csv\"|" \
+  "$repo/scenarios/paper.pbtxt" > "$scenario"
+grep -q "^arena_file: \"/" "$scenario" || { echo "cross-trial: scenarios/paper.pbtxt has no arena_file line to rewrite"; exit 1; }
+grep -q "^timing" "$scenario" && { echo "cross-trial: scenarios/paper.pbtxt has a timing block: merge startup_timeout_s into it here"; exit 1; }
+echo "timing { startup_timeout_s: 120 }" >> "$scenario"
+
 # Lockstep: the world waits for every agent, so emulation slows the run but not its results.
-limit_s=$(( 120 + duration_s * 10 ))
+limit_s=$(( 240 + duration_s * 10 ))
 run_trial() {  # name, extra launcher flags...
   local name=$1; shift
   rm -rf "${out:?}/$name"
   local start=$SECONDS
-  if ! timeout -s KILL "$limit_s" "$native_bin/swarm" run --scenario paper --mode greedy \
+  if ! timeout -s KILL "$limit_s" "$native_bin/swarm" run --scenario "$scenario" --mode greedy \
       --duration "$duration_s" --seed "$seed" --out "$out/$name" --quiet "$@" >"$out/$name.txt" 2>&1; then
     echo "cross-trial: the $name trial failed; its output and logs:"
     cat "$out/$name.txt"
