@@ -11,3 +11,6 @@ swarm_add_test(peer_book_test SOURCES peer_book_test.cpp ${PROJECT_SOURCE_DIR}/a
                LIBS swarm_estimation)
 swarm_add_test(virtual_channel_test SOURCES comms/virtual_channel_test.cpp LIBS swarm_comms)
 swarm_add_test(agent_pipeline_test SOURCES pipeline/agent_pipeline_test.cpp LIBS swarm_agent_pipeline)
+swarm_add_test(stall_monitor_test SOURCES stall_monitor_test.cpp LIBS swarm_robot_mode)
+swarm_add_test(dead_reckoning_test SOURCES dead_reckoning_test.cpp LIBS swarm_robot_mode)
+swarm_add_test(frame_screen_test SOURCES frame_screen_test.cpp LIBS swarm_robot_mode)

@@ -35,3 +35,12 @@ add_test(NAME netns_lossy_trial_test
                  ${CMAKE_CURRENT_BINARY_DIR}/netns_trial)
 set_tests_properties(netns_lossy_trial_test PROPERTIES
                      LABELS "integration;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 900)
+
+# Robot mode against a real-time stream this test publishes (with a gap and bad frames).
+# Serial: it paces to the wall clock, and the stall limit is judged on it.
+swarm_add_test(robot_mode_test SOURCES robot_mode_test.cpp LIBS swarm_dds LABELS integration WHOLE)
+target_compile_definitions(robot_mode_test PRIVATE
+                           SWARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(robot_mode_test agent)
+set_tests_properties(robot_mode_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
