@@ -112,7 +112,8 @@ std::string Validate(const Scenario& s, const Locator& at) {
   }
   const Estimator& e = s.estimator();
   if (!Positive(e.initial_sigma_xy_m()) || !Positive(e.initial_sigma_theta_rad()) ||
-      !NonNegative(e.slip_sigma()) || !NonNegative(e.scale_sigma()) || !Positive(e.imu_sigma_rad())) {
+      !NonNegative(e.slip_sigma()) || !NonNegative(e.scale_sigma()) || !Positive(e.imu_sigma_rad()) ||
+      !NonNegative(e.wheel_scale_sigma())) {
     return at.At(s, "estimator", -1, "sigmas must be >= 0 (initial and imu sigmas > 0)");
   }
   if (!Positive(e.beacon_sigma_m())) return at.At(s, "estimator", -1, "beacon_sigma_m must be > 0");

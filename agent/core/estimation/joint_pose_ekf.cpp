@@ -10,13 +10,19 @@
 namespace swarm::estimation {
 
 JointPoseEkf::JointPoseEkf(const std::vector<Pose2>& start_poses,
-                           const std::vector<Eigen::Matrix3d>& start_covariances) {
-  const Eigen::Index n = static_cast<Eigen::Index>(start_poses.size());
-  x_.resize(3 * n);
-  P_ = Eigen::MatrixXd::Zero(3 * n, 3 * n);
-  for (Eigen::Index i = 0; i < n; ++i) {
+                           const std::vector<Eigen::Matrix3d>& start_covariances,
+                           double wheel_scale_sigma) {
+  robots_ = static_cast<Eigen::Index>(start_poses.size());
+  const Eigen::Index states = (wheel_scale_sigma > 0.0 ? 5 : 3) * robots_;
+  x_ = Eigen::VectorXd::Zero(states);
+  P_ = Eigen::MatrixXd::Zero(states, states);
+  for (Eigen::Index i = 0; i < robots_; ++i) {
     x_.segment<3>(3 * i) = start_poses[static_cast<size_t>(i)];
     P_.block<3, 3>(3 * i, 3 * i) = start_covariances[static_cast<size_t>(i)];
+  }
+  if (wheel_scale_sigma > 0.0) {
+    P_.bottomRightCorner(2 * robots_, 2 * robots_).diagonal().setConstant(
+        wheel_scale_sigma * wheel_scale_sigma);
   }
 }
 
@@ -24,9 +30,21 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   const Eigen::Index at = 3 * index;
   x_.segment<3>(at) = prediction.mean;
   x_[at + kTheta] = WrapAngle(x_[at + kTheta]);
-  // Only robot `index` moves: its rows and columns get F, its block also Q.
-  P_.middleRows(at, 3) = prediction.F * P_.middleRows(at, 3);
-  P_.middleCols(at, 3) = P_.middleCols(at, 3) * prediction.F.transpose();
+  // Only robot `index` moves: pose_i = F pose_i + B b_i (+ noise), B = G diag(travel), so
+  // its rows and columns get [F B], its block also Q.
+  if (has_scale_errors()) {
+    const Eigen::Matrix<double, 3, 2> B = prediction.G * prediction.travel_m.asDiagonal();
+    const Eigen::Index bias = scale_at(index);
+    const Eigen::MatrixXd rows =
+        prediction.F * P_.middleRows(at, 3) + B * P_.middleRows(bias, 2);
+    P_.middleRows(at, 3) = rows;
+    const Eigen::MatrixXd cols =
+        P_.middleCols(at, 3) * prediction.F.transpose() + P_.middleCols(bias, 2) * B.transpose();
+    P_.middleCols(at, 3) = cols;
+  } else {
+    P_.middleRows(at, 3) = prediction.F * P_.middleRows(at, 3);
+    P_.middleCols(at, 3) = P_.middleCols(at, 3) * prediction.F.transpose();
+  }
   P_.block<3, 3>(at, at) += prediction.Q;
   P_ = 0.5 * (P_ + P_.transpose());
 }
@@ -107,7 +125,10 @@ CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observa
     report.rejected_invalid += static_cast<int>(innovations.size());
     return report;
   }
-  const Eigen::MatrixXd K = S.solve(PHt.transpose()).transpose();
+  Eigen::MatrixXd K = S.solve(PHt.transpose()).transpose();
+  // Schmidt: the scale errors are considered, not estimated. The Joseph form below is exact
+  // for any gain, so P stays the true covariance of this suboptimal one.
+  if (has_scale_errors()) K.bottomRows(2 * robots_).setZero();
   report.nis = nu.dot(S.solve(nu));
   x_ += K * nu;
   for (int i = 0; i < size(); ++i) x_[3 * i + kTheta] = WrapAngle(x_[3 * i + kTheta]);

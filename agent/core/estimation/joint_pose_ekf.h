@@ -27,18 +27,30 @@ struct JointObservation {
 // The centralized reference: one EKF over every robot's pose (3N states), fed every
 // measurement with its true cross-correlations, so nothing is counted twice. The accuracy
 // ceiling the greedy agents trade against; Eigen in, Eigen out.
+//
+// The terrain's systematic wheel scale is a bias, not white noise: it makes errors that stay
+// correlated for as long as a robot drives, which no white Q can describe at every time scale.
+// With `wheel_scale_sigma` > 0 every robot also carries two Schmidt "consider" states, its
+// left and right scale errors b (ground travel = encoder travel * (1 + b), b ~ N(0, sigma^2)).
+// They are not estimated (their gain rows are zero, so the pose estimate uses the same
+// knowledge as the agents), but their cross-covariances with the poses are propagated and
+// updated, so P covers the bias's effect. State layout: 3N poses, then 2N scale errors.
 class JointPoseEkf {
  public:
-  // One start pose and SPD covariance per robot.
-  JointPoseEkf(const std::vector<Pose2>& start_poses, const std::vector<Eigen::Matrix3d>& start_covariances);
+  // One start pose and SPD covariance per robot; `wheel_scale_sigma` >= 0 (0: no consider
+  // states, the caller's Q has to stand in for the bias).
+  JointPoseEkf(const std::vector<Pose2>& start_poses,
+               const std::vector<Eigen::Matrix3d>& start_covariances,
+               double wheel_scale_sigma = 0.0);
 
-  // Propagates robot `index` alone (its block and its cross-covariances).
+  // Propagates robot `index` alone (its block and its cross-covariances), with the travel
+  // of `prediction` carrying its scale errors.
   void Predict(int index, const MotionPrediction& prediction);
   // Gates each observation (chi-square at `gate_probability`), stacks the rest, one update.
   CorrectionReport Correct(std::span<const JointObservation> observations,
                            double gate_probability = 0.99);
 
-  int size() const { return static_cast<int>(x_.size() / 3); }
+  int size() const { return static_cast<int>(robots_); }
   Pose2 pose(int index) const { return x_.segment<3>(3 * index); }
   Eigen::Matrix3d covariance(int index) const { return P_.block<3, 3>(3 * index, 3 * index); }
 
@@ -47,7 +59,11 @@ class JointPoseEkf {
   bool Linearize(const JointObservation& observation, Eigen::VectorXd* innovation,
                  Eigen::MatrixXd* jacobian) const;
 
-  Eigen::VectorXd x_;
+  bool has_scale_errors() const { return x_.size() > 3 * robots_; }
+  Eigen::Index scale_at(int index) const { return 3 * robots_ + 2 * index; }
+
+  Eigen::Index robots_ = 0;
+  Eigen::VectorXd x_;  // poses, then scale errors (always 0: considered, not estimated)
   Eigen::MatrixXd P_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,16 @@ struct Measurement {
   // through its Jacobian); empty when all of R is independent sensor noise. Split covariance
   // intersection weighs only this part (R_shared <= R).
   Eigen::MatrixXd R_shared;
+  // Where R_shared comes from when it is another robot's estimate (x_o, P_o) carried through
+  // J = d h / d x_o: R_shared = J P_o J^T. Two measurements with the same source (equal pose
+  // and covariance: one peer's estimate of one step, reached both as its detection of us and
+  // as our sighting of it) share that error, correlated by J_i P_o J_j^T, and are fused as one.
+  struct SharedSource {
+    Pose2 pose;
+    Eigen::Matrix3d covariance;
+    Eigen::MatrixXd jacobian;  // m x 3
+  };
+  std::optional<SharedSource> shared_source;
   std::function<Linearization(const Pose2&)> model;
 };
 

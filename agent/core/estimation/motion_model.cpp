@@ -31,6 +31,7 @@ MotionPrediction PredictMotion(const Pose2& x, const WheelOdometry& u,
 
   MotionPrediction prediction;
   prediction.mean = IntegrateDiffDrive(x, left_m, right_m, base);
+  prediction.travel_m = Eigen::Vector2d(left_m, right_m);
 
   // d: distance of the centre, a: heading change; both linear in the wheel travels.
   const double d = 0.5 * (left_m + right_m);

@@ -36,6 +36,7 @@ struct MotionPrediction {
   Eigen::Matrix3d F;              // d f / d x at the prior
   Eigen::Matrix<double, 3, 2> G;  // d f / d (left_m, right_m): wheel ground travel [m]
   Eigen::Matrix3d Q;              // process noise added this step
+  Eigen::Vector2d travel_m = Eigen::Vector2d::Zero();  // (left, right) travel the encoders read
 };
 
 // Propagates `x` by the wheel increments `u` (travel = wheel_radius_m * rad) along an exact arc.

@@ -1,7 +1,9 @@
 #include "agent/core/estimation/pose_ekf.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -59,6 +61,60 @@ double Wrapped(double angle_rad) {
 
 Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& P) { return 0.5 * (P + P.transpose()); }
 
+// Exact comparison on purpose: one peer's estimate of one step arrives by two routes with the
+// same bits; anything else is another estimate, whose correlation with this one is unknown.
+bool SameSource(const Measurement::SharedSource& a, const Measurement::SharedSource& b) {
+  return a.pose == b.pose && a.covariance == b.covariance;
+}
+
+// `shared` is a symmetric, positive semi-definite part of `total` with total - shared also
+// positive semi-definite (to rounding).
+bool IsSplitOf(const Eigen::MatrixXd& shared, const Eigen::MatrixXd& total) {
+  if (!shared.allFinite()) return false;
+  const double scale = std::max(total.cwiseAbs().maxCoeff(), 1e-300);
+  if ((shared - shared.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
+    return false;
+  }
+  const double tolerance = -1e-9 * scale;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> shared_eig(shared);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> rest_eig(total - shared);
+  return shared_eig.info() == Eigen::Success && rest_eig.info() == Eigen::Success &&
+         shared_eig.eigenvalues().minCoeff() >= tolerance &&
+         rest_eig.eigenvalues().minCoeff() >= tolerance;
+}
+
+// CI's weight stays inside (0, 1): at the ends one side's covariance is divided by zero.
+constexpr double kMinOmega = 1e-4;
+// The fused trace is flat at its minimum, so omega to 1e-4 changes it by about 1e-8 relative.
+constexpr double kOmegaTolerance = 1e-4;
+
+// Minimum of a unimodal `cost` on [low, high] by golden section, one new evaluation per
+// iteration, until the bracket is below `tolerance` (about 20 evaluations for 1e-4).
+template <typename Cost>
+double MinimizeUnimodal(const Cost& cost, double low, double high, double tolerance) {
+  constexpr double kInversePhi = 0.6180339887498949;
+  double x1 = high - kInversePhi * (high - low);
+  double x2 = low + kInversePhi * (high - low);
+  double f1 = cost(x1);
+  double f2 = cost(x2);
+  for (int iteration = 0; iteration < 100 && high - low > tolerance; ++iteration) {
+    if (f1 < f2) {
+      high = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = high - kInversePhi * (high - low);
+      f1 = cost(x1);
+    } else {
+      low = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = low + kInversePhi * (high - low);
+      f2 = cost(x2);
+    }
+  }
+  return f1 < f2 ? x1 : x2;
+}
+
 }  // namespace
 
 PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0) { Reset(x0, P0); }
@@ -69,12 +125,15 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_ = x;
   x_[kTheta] = Wrapped(x_[kTheta]);
   P_ = Symmetrized(P);
+  P_independent_ = Eigen::Matrix3d::Zero();  // whatever came before may be known to others
 }
 
 void PoseEkf::Predict(const MotionPrediction& prediction) {
   x_ = prediction.mean;
   x_[kTheta] = Wrapped(x_[kTheta]);
   P_ = Symmetrized(prediction.F * P_ * prediction.F.transpose() + prediction.Q);
+  P_independent_ =
+      Symmetrized(prediction.F * P_independent_ * prediction.F.transpose() + prediction.Q);
 }
 
 CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
@@ -86,6 +145,7 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
     Eigen::VectorXd nu;
     Eigen::MatrixXd H;
     const Eigen::MatrixXd* R;
+    const Eigen::MatrixXd* R_shared;
   };
   std::vector<Accepted> accepted;
   accepted.reserve(measurements.size());
@@ -93,7 +153,8 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
 
   for (const Measurement& measurement : measurements) {
     // (0) Validate and (1) linearise at the prior x: nu_i = z_i - h_i(x), angles wrapped.
-    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), &measurement.R};
+    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), &measurement.R,
+                       &measurement.R_shared};
     if (!Linearize(measurement, x_, &candidate.nu, &candidate.H)) {
       ++report.rejected_invalid;
       continue;
@@ -121,12 +182,17 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   Eigen::VectorXd nu(stacked_dim);
   Eigen::MatrixXd H(stacked_dim, 3);
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
+  Eigen::MatrixXd R_independent = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
   Eigen::Index row = 0;
   for (const Accepted& item : accepted) {
     const Eigen::Index m = item.nu.size();
     nu.segment(row, m) = item.nu;
     H.middleRows(row, m) = item.H;
     R.block(row, row, m, m) = *item.R;
+    R_independent.block(row, row, m, m) = *item.R;
+    if (item.R_shared->rows() == m && item.R_shared->cols() == m) {
+      R_independent.block(row, row, m, m) -= *item.R_shared;
+    }
     row += m;
   }
 
@@ -151,6 +217,8 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   //     definite under rounding and for any gain, unlike (I - K H) P.
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
   P_ = Symmetrized(I_KH * P_ * I_KH.transpose() + K * R * K.transpose());
+  P_independent_ = Symmetrized(I_KH * P_independent_ * I_KH.transpose() +
+                               K * R_independent * K.transpose());
 
   report.fused = static_cast<int>(accepted.size());
   return report;
@@ -158,73 +226,187 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
 
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measurement,
                                                         double gate_probability) {
+  return CorrectCovarianceIntersection(std::span<const Measurement>(&measurement, 1),
+                                       gate_probability);
+}
+
+CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
+                                                        double gate_probability) {
   CorrectionReport report;
-  // (0) Validate and (1) linearise at the prior, as in Correct().
-  Eigen::VectorXd nu;
-  Eigen::MatrixXd H;
-  if (!Linearize(measurement, x_, &nu, &H)) {
-    ++report.rejected_invalid;
-    return report;
+  const bool joint = group.size() > 1;
+  const Measurement::SharedSource* source = nullptr;
+  struct Accepted {
+    Eigen::VectorXd nu;
+    Eigen::MatrixXd H;
+    Eigen::MatrixXd R_shared;
+    const Measurement* measurement;
+  };
+  std::vector<Accepted> accepted;
+  accepted.reserve(group.size());
+  Eigen::Index stacked_dim = 0;
+  for (const Measurement& measurement : group) {
+    // (0) Validate and (1) linearise at the prior, as in Correct(); the split must be a split:
+    //     R_shared symmetric and no larger than R (R - R_shared is a sensor's covariance).
+    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), Eigen::MatrixXd(), &measurement};
+    if (!Linearize(measurement, x_, &candidate.nu, &candidate.H)) {
+      ++report.rejected_invalid;
+      continue;
+    }
+    const Eigen::Index m = candidate.nu.size();
+    const auto& shared = measurement.shared_source;
+    const bool has_source = shared && shared->jacobian.rows() == m &&
+                            shared->jacobian.cols() == 3 && shared->jacobian.allFinite() &&
+                            shared->covariance.allFinite() && shared->pose.allFinite();
+    if (joint && (!has_source || (source != nullptr && !SameSource(*source, *shared)))) {
+      ++report.rejected_invalid;  // no known cross-correlation with the rest of the group
+      continue;
+    }
+    if (measurement.R_shared.size() == 0) {
+      candidate.R_shared = Eigen::MatrixXd::Zero(m, m);  // all of R is the sensor's own
+    } else if (measurement.R_shared.rows() == m && measurement.R_shared.cols() == m &&
+               IsSplitOf(measurement.R_shared, measurement.R)) {
+      candidate.R_shared = measurement.R_shared;
+    } else {
+      ++report.rejected_invalid;
+      continue;
+    }
+    // (2) Gate on the plain innovation covariance: CI changes the weights, not the evidence.
+    if (measurement.gate) {
+      const Eigen::LDLT<Eigen::MatrixXd> S_i(candidate.H * P_ * candidate.H.transpose() +
+                                             measurement.R);
+      const double d2 = candidate.nu.dot(S_i.solve(candidate.nu));
+      if (S_i.info() != Eigen::Success || !std::isfinite(d2) ||
+          d2 > ChiSquareQuantile(static_cast<int>(m), gate_probability)) {
+        ++report.gated;
+        continue;
+      }
+    }
+    if (joint && source == nullptr) source = &*shared;
+    stacked_dim += m;
+    accepted.push_back(std::move(candidate));
   }
-  const Eigen::MatrixXd& R = measurement.R;
-  // (2) Gate on the plain innovation covariance: CI changes the weights, not the evidence.
-  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(H * P_ * H.transpose() + R);
-  const double d2 = nu.dot(S_ldlt.solve(nu));
-  if (measurement.gate &&
-      (S_ldlt.info() != Eigen::Success || !std::isfinite(d2) ||
-       d2 > ChiSquareQuantile(static_cast<int>(nu.size()), gate_probability))) {
-    ++report.gated;
-    return report;
+  if (accepted.empty()) return report;
+
+  // (3) Stack nu, H; the independent noise R_i block diagonal; the shared part R_s with the
+  //     source's cross-correlations J_i P_o J_j^T between members (its diagonal blocks are the
+  //     members' own R_shared).
+  Eigen::VectorXd nu(stacked_dim);
+  Eigen::MatrixXd H(stacked_dim, 3);
+  Eigen::MatrixXd R_independent = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
+  Eigen::MatrixXd R_shared = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
+  Eigen::MatrixXd J_source(stacked_dim, 3);
+  Eigen::Index row = 0;
+  for (const Accepted& item : accepted) {
+    const Eigen::Index m = item.nu.size();
+    nu.segment(row, m) = item.nu;
+    H.middleRows(row, m) = item.H;
+    R_independent.block(row, row, m, m) = item.measurement->R - item.R_shared;
+    if (source != nullptr) J_source.middleRows(row, m) = item.measurement->shared_source->jacobian;
+    row += m;
   }
-  // (3) Split CI: our P and the shared part of R (R_s) are weighed, the independent sensor
-  //     noise R - R_s is not: R(omega) = (R - R_s) + R_s / (1 - omega), P(omega) = P / omega.
-  //     omega minimises trace((P(omega)^-1 + H^T R(omega)^-1 H)^-1), by golden section.
-  const bool split = measurement.R_shared.rows() == R.rows() && measurement.R_shared.cols() == R.cols() &&
-                     measurement.R_shared.allFinite();
-  const Eigen::MatrixXd R_shared = split ? measurement.R_shared : R;
-  const Eigen::MatrixXd R_independent = R - R_shared;
+  if (source != nullptr) {
+    R_shared = J_source * source->covariance * J_source.transpose();
+  } else {
+    R_shared = accepted.front().R_shared;
+  }
+
+  // (4) Split CI: our P and the shared part are weighed, the independent noise is not:
+  //     P(omega) = P / omega, R(omega) = R_i + R_s / (1 - omega); omega minimises
+  //     trace((omega P^-1 + H^T R(omega)^-1 H)^-1).
   const auto inflated_R = [&](double omega) -> Eigen::MatrixXd {
     return R_independent + R_shared / (1.0 - omega);
   };
-  const Eigen::Matrix3d P_info = P_.inverse();
+  const Eigen::LLT<Eigen::Matrix3d> P_llt(P_);
+  if (P_llt.info() != Eigen::Success) {
+    report.rejected_invalid += static_cast<int>(accepted.size());
+    return report;
+  }
+  // Our own P splits the same way: P_independent_ (built since our estimate last left us)
+  // cannot be in any peer's estimate and is not inflated; P(omega) = P_d / omega + P_i.
+  const Eigen::Matrix3d& P_i = P_independent_;
+  const Eigen::Matrix3d P_d = P_ - P_i;
+  const auto inflated_P = [&](double omega) -> Eigen::Matrix3d { return P_d / omega + P_i; };
   const auto fused_trace = [&](double omega) {
     const Eigen::LLT<Eigen::MatrixXd> R_llt(inflated_R(omega));
     if (R_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-    const Eigen::Matrix3d info = omega * P_info + H.transpose() * R_llt.solve(H);
+    const Eigen::LLT<Eigen::Matrix3d> prior_llt(inflated_P(omega));
+    if (prior_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    const Eigen::Matrix3d info = prior_llt.solve(Eigen::Matrix3d::Identity()) +
+                                 H.transpose() * R_llt.solve(H);
     const Eigen::LLT<Eigen::Matrix3d> llt(info);
     if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
     return llt.solve(Eigen::Matrix3d::Identity()).trace();
   };
-  constexpr double kGolden = 0.6180339887498949;
-  double lo = 1e-4, hi = 1.0 - 1e-4;
-  for (int iteration = 0; iteration < 40; ++iteration) {
-    const double a = hi - kGolden * (hi - lo);
-    const double b = lo + kGolden * (hi - lo);
-    if (fused_trace(a) < fused_trace(b)) {
-      hi = b;
-    } else {
-      lo = a;
-    }
-  }
-  const double omega = 0.5 * (lo + hi);
-  // (4) The CI update is a Kalman update with the inflated prior and measurement covariances;
-  //     (5) state and (6) Joseph form as in Correct().
-  const Eigen::Matrix3d P_ci = P_ / omega;
+  const double omega = MinimizeUnimodal(fused_trace, kMinOmega, 1.0 - kMinOmega, kOmegaTolerance);
+
+  // (5) The CI update is a Kalman update with the inflated prior and measurement covariances;
+  //     state and Joseph form as in Correct().
+  const Eigen::Matrix3d P_ci = inflated_P(omega);
   const Eigen::MatrixXd R_ci = inflated_R(omega);
   const Eigen::MatrixXd PHt = P_ci * H.transpose();
   const Eigen::LLT<Eigen::MatrixXd> S_ci(H * PHt + R_ci);
   if (S_ci.info() != Eigen::Success) {
-    ++report.rejected_invalid;
+    report.rejected_invalid += static_cast<int>(accepted.size());
     return report;
   }
   const Eigen::MatrixXd K = S_ci.solve(PHt.transpose()).transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> S_plain(H * P_ * H.transpose() + R_independent + R_shared);
+  report.nis = nu.dot(S_plain.solve(nu));
   x_ += K * nu;
   x_[kTheta] = Wrapped(x_[kTheta]);
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
   P_ = Symmetrized(I_KH * P_ci * I_KH.transpose() + K * R_ci * K.transpose());
-  report.fused = 1;
-  report.nis = d2;
+  P_independent_ =
+      Symmetrized(I_KH * P_i * I_KH.transpose() + K * R_independent * K.transpose());
+  report.fused = static_cast<int>(accepted.size());
   return report;
+}
+
+CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
+    std::span<const Measurement> measurements, double gate_probability) {
+  // Group by source in arrival order; a measurement without one is a group of its own.
+  struct Group {
+    std::vector<Measurement> members;
+    double shared_per_row = 0.0;  // mean shared variance per measurement row: the sort key
+  };
+  std::vector<Group> groups;
+  for (const Measurement& measurement : measurements) {
+    Group* into = nullptr;
+    if (measurement.shared_source) {
+      for (Group& group : groups) {
+        const auto& first = group.members.front().shared_source;
+        if (first && SameSource(*first, *measurement.shared_source)) {
+          into = &group;
+          break;
+        }
+      }
+    }
+    if (into == nullptr) into = &groups.emplace_back();
+    into->members.push_back(measurement);
+  }
+  for (Group& group : groups) {
+    double trace = 0.0;
+    Eigen::Index rows = 0;
+    for (const Measurement& member : group.members) {
+      const Eigen::MatrixXd& shared = member.R_shared.size() > 0 ? member.R_shared : member.R;
+      trace += shared.allFinite() ? shared.trace() : 0.0;
+      rows += shared.rows();
+    }
+    group.shared_per_row = rows > 0 ? trace / static_cast<double>(rows) : 0.0;
+  }
+  // Every CI update discounts what P already holds, so the least shared evidence goes last.
+  std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
+    return a.shared_per_row > b.shared_per_row;
+  });
+  CorrectionReport total;
+  for (const Group& group : groups) {
+    const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability);
+    total.fused += report.fused;
+    total.gated += report.gated;
+    total.rejected_invalid += report.rejected_invalid;
+    total.nis += report.nis;
+  }
+  return total;
 }
 
 }  // namespace swarm::estimation

@@ -32,22 +32,45 @@ class PoseEkf {
   CorrectionReport Correct(std::span<const Measurement> measurements,
                            double gate_probability = 0.99);
 
-  // Covariance intersection with one measurement whose errors may be correlated with ours in
-  // an unknown way (a peer's estimate that may already hold our own information): fuses
-  // omega P^-1 + (1 - omega) H^T R^-1 H with omega in (0, 1) minimising the trace of the result.
-  // Consistent whatever the correlation; gated like Correct().
+  // Split covariance intersection with one measurement whose shared part R_shared may be
+  // correlated with our estimate in an unknown way (a peer's estimate that may already hold
+  // our own information), while R - R_shared is independent sensor noise: fuses
+  // omega P^-1 + H^T (R - R_shared + R_shared / (1 - omega))^-1 H, omega in (0, 1) minimising
+  // the trace of the result. Consistent whatever the correlation; gated like Correct().
   CorrectionReport CorrectCovarianceIntersection(const Measurement& measurement,
                                                  double gate_probability = 0.99);
+
+  // The same for a group of measurements that all carry ONE shared source
+  // (Measurement::shared_source, equal for all): one omega for the group, the source's error
+  // stacked with its cross-correlations J_i P_o J_j^T, the sensors' noises independent.
+  // Each member is gated on its own; members without that source are refused as invalid.
+  CorrectionReport CorrectCovarianceIntersection(std::span<const Measurement> group,
+                                                 double gate_probability = 0.99);
+
+  // A step's peer measurements by split CI: grouped by shared source (a peer's estimate),
+  // one update per group, the groups with the largest shared uncertainty first, so that the
+  // cleanest evidence (a beacon's) is fused last and not discounted by later updates.
+  // Measurements without a source are fused one by one with their own omega.
+  CorrectionReport CorrectPeersCovarianceIntersection(std::span<const Measurement> measurements,
+                                                      double gate_probability = 0.99);
 
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
 
-  // Same preconditions as the constructor.
+  // Our estimate has been given to others (a peer fused it, or may have): from now on any
+  // part of its error may come back inside a peer's, so none of P counts as independent.
+  void MarkShared() { P_independent_.setZero(); }
+  // The part of P accumulated since the last MarkShared() (process noise, own sensors):
+  // independent of every peer's estimate, so split CI does not inflate it.
+  const Eigen::Matrix3d& independent_covariance() const { return P_independent_; }
+
+  // Same preconditions as the constructor. Everything is then taken as possibly shared.
   void Reset(const Pose2& x, const Eigen::Matrix3d& P);
 
  private:
   Pose2 x_;
   Eigen::Matrix3d P_;
+  Eigen::Matrix3d P_independent_ = Eigen::Matrix3d::Zero();  // P_i <= P
 };
 
 }  // namespace swarm::estimation

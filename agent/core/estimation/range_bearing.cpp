@@ -60,6 +60,8 @@ Measurement MakeSightingMeasurement(const PeerSightingInput& input, const Pose2&
   measurement.source = std::move(source);
   measurement.z = input.range_bearing;
   measurement.R_shared = by_other * input.other_covariance * by_other.transpose();
+  measurement.shared_source =
+      Measurement::SharedSource{other, input.other_covariance, Eigen::MatrixXd(by_other)};
   measurement.R = input.sensor_covariance + measurement.R_shared;
   measurement.angular_rows = {1};
   measurement.model = [other, we_detect, linearize](const Pose2& x) {

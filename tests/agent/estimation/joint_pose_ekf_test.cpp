@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <random>
+
 #include "agent/core/estimation/range_bearing.h"
 
 namespace swarm::estimation {
@@ -43,6 +46,78 @@ TEST(JointPoseEkf, BadObservationsAreRejected) {
        Eigen::MatrixXd::Identity(1, 1)}};
   EXPECT_EQ(ekf.Correct(bad).rejected_invalid, 2);
   EXPECT_TRUE(ekf.pose(0).allFinite());
+}
+
+
+// A robot drives on terrain whose wheels have a constant scale error drawn from the prior,
+// with a heading measurement every step and a position fix every 100 steps. A white Q cannot
+// describe the bias; the consider states do, so their P covers the real error.
+double MeanNeesOverTrials(double consider_sigma, double white_scale_sigma) {
+  constexpr double kBiasSigma = 0.0125;
+  constexpr int kTrials = 200, kSteps = 600;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const DiffDriveGeometry geometry{};
+  MotionNoiseOptions noise;
+  noise.slip_sigma = 0.02;
+  noise.scale_sigma = white_scale_sigma;
+  double nees_sum = 0.0;
+  int samples = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double b_left = kBiasSigma * normal(rng), b_right = kBiasSigma * normal(rng);
+    Pose2 truth = Pose2::Zero();
+    JointPoseEkf ekf({truth}, {Eigen::Matrix3d::Identity() * 1e-6}, consider_sigma);
+    for (int step = 1; step <= kSteps; ++step) {
+      const WheelOdometry u{0.16, step % 200 < 100 ? 0.16 : 0.18};  // straight, then arcs
+      const double left_m = geometry.wheel_radius_m * u.left_rad * (1 + b_left) *
+                            (1 + 0.02 * normal(rng));
+      const double right_m = geometry.wheel_radius_m * u.right_rad * (1 + b_right) *
+                             (1 + 0.02 * normal(rng));
+      truth = IntegrateDiffDrive(truth, left_m, right_m, geometry.wheel_base_m);
+      ekf.Predict(0, PredictMotion(ekf.pose(0), u, geometry, noise));
+      std::vector<JointObservation> observations = {
+          {JointObservation::Kind::kHeading, 0, -1,
+           Eigen::VectorXd::Constant(1, truth[kTheta] + 0.02 * normal(rng)),
+           Eigen::MatrixXd::Constant(1, 1, 4e-4)}};
+      if (step % 100 == 0) {
+        observations.push_back({JointObservation::Kind::kPositionFix, 0, -1,
+                                Eigen::Vector2d(truth[kX] + 0.02 * normal(rng),
+                                                truth[kY] + 0.02 * normal(rng)),
+                                Eigen::Matrix2d::Identity() * 4e-4});
+      }
+      ekf.Correct(observations, 1.0);
+      if (step % 10 == 0) {
+        Eigen::Vector3d e = ekf.pose(0) - truth;
+        e[kTheta] = std::remainder(e[kTheta], 2.0 * 3.141592653589793);
+        nees_sum += e.dot(ekf.covariance(0).ldlt().solve(e));
+        ++samples;
+      }
+    }
+  }
+  return nees_sum / samples;
+}
+
+TEST(JointPoseEkf, ConsiderStatesCoverAWheelScaleBias) {
+  EXPECT_GT(MeanNeesOverTrials(0.0, 0.0), 10.0);  // slip-only Q: the bias is invisible
+  const double consider = MeanNeesOverTrials(0.0125, 0.0);
+  EXPECT_GT(consider, 2.5);
+  EXPECT_LT(consider, 3.5);
+}
+
+TEST(JointPoseEkf, ConsiderStatesAreNotEstimated) {
+  const Pose2 start = Pose2::Zero();
+  JointPoseEkf ekf({start}, {Eigen::Matrix3d::Identity() * 1e-4}, 0.0125);
+  const MotionPrediction prediction =
+      PredictMotion(start, {10.0, 10.0}, DiffDriveGeometry{}, MotionNoiseOptions{});
+  ekf.Predict(0, prediction);
+  // The bias made the pose uncertain along the travel, beyond the slip noise alone.
+  EXPECT_GT(ekf.covariance(0)(kX, kX), prediction.Q(kX, kX) + 1e-4 + 1e-6);
+  const JointObservation fix{JointObservation::Kind::kPositionFix, 0, -1,
+                             Eigen::Vector2d(prediction.mean[kX] - 0.02, 0.0),
+                             Eigen::Matrix2d::Identity() * 1e-6};
+  EXPECT_EQ(ekf.Correct(std::span<const JointObservation>(&fix, 1), 1.0).fused, 1);
+  EXPECT_NEAR(ekf.pose(0)[kX], prediction.mean[kX] - 0.02, 1e-3);
+  EXPECT_EQ(ekf.size(), 1);
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <random>
+#include <vector>
+
 #include "agent/core/estimation/pose_ekf.h"
 #include "common/geometry/angle.h"
 
@@ -134,6 +138,99 @@ TEST(CovarianceIntersectionUpdate, IndependentSensorNoiseStillInforms) {
   PoseEkf ci(estimate, P);
   EXPECT_EQ(ci.CorrectCovarianceIntersection(m).fused, 1);
   EXPECT_LT(ci.covariance()(0, 0), 0.05 * P(0, 0));
+}
+
+
+// One peer's estimate reaches us by two routes in one step: its detection of us (target side)
+// and our sighting of it (detector side). Its error echoes ours (it fused us before). Grouped,
+// the two are one split-CI update whose P covers the real error; stacked naively they are not.
+TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
+  const Pose2 us_true(0.0, 0.0, 0.2), peer_true(2.0, 0.6, -1.0);
+  const Eigen::Matrix3d P_us = Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal();
+  const Eigen::Matrix2d R_sensor = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  // e_peer = 0.9 e_us + independent part: strongly correlated with us.
+  const Eigen::Matrix3d independent = Eigen::Vector3d(1e-3, 1e-3, 1e-5).asDiagonal();
+  const Eigen::Matrix3d P_peer = 0.81 * P_us + independent;
+  const Eigen::Matrix3d L_us = P_us.llt().matrixL();
+  const Eigen::Matrix3d L_ind = independent.llt().matrixL();
+  const Eigen::Matrix2d L_sensor = R_sensor.llt().matrixL();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto draw = [&](int n) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = normal(rng);
+    return v;
+  };
+  const auto nees = [](const PoseEkf& ekf, const Pose2& truth) {
+    Eigen::Vector3d e = ekf.state() - truth;
+    e[kTheta] = WrapAngle(e[kTheta]);
+    return e.dot(ekf.covariance().llt().solve(e));
+  };
+  constexpr int kTrials = 2000;
+  double ci_sum = 0.0, naive_sum = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d e_us = L_us * draw(3);
+    const Pose2 us = us_true + e_us;
+    const Pose2 peer = peer_true + 0.9 * e_us + L_ind * draw(3);
+    PeerSightingInput saw_us{H(peer_true, us_true) + L_sensor * draw(2), R_sensor, peer, P_peer};
+    PeerSightingInput we_saw{H(us_true, peer_true) + L_sensor * draw(2), R_sensor, peer, P_peer};
+    saw_us.range_bearing[1] = WrapAngle(saw_us.range_bearing[1]);
+    we_saw.range_bearing[1] = WrapAngle(we_saw.range_bearing[1]);
+    const std::vector<Measurement> both = {MakeTargetSideMeasurement(saw_us, us, "saw_us"),
+                                           MakeDetectorSideMeasurement(we_saw, us, "we_saw")};
+    PoseEkf ci(us, P_us), naive(us, P_us);
+    const CorrectionReport report = ci.CorrectPeersCovarianceIntersection(both, 1.0);
+    ASSERT_EQ(report.fused, 2);
+    naive.Correct(both, 1.0);
+    ci_sum += nees(ci, us_true);
+    naive_sum += nees(naive, us_true);
+  }
+  // Mean of 2000 3-dof NEES samples: about 3 +- 0.1 when honest, less when conservative.
+  EXPECT_LT(ci_sum / kTrials, 3.2);
+  EXPECT_GT(naive_sum / kTrials, 3.5);
+}
+
+TEST(CovarianceIntersectionUpdate, GroupOfDifferentSourcesIsRefused) {
+  const Pose2 us(0.0, 0.0, 0.0);
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() * 0.01;
+  const Eigen::Matrix2d R = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  const Pose2 a(2.0, 0.0, 0.0), b(0.0, 2.0, 0.0);
+  const std::vector<Measurement> mixed = {
+      MakeDetectorSideMeasurement({H(us, a), R, a, P}, us, "a"),
+      MakeDetectorSideMeasurement({H(us, b), R, b, P}, us, "b")};
+  PoseEkf ekf(us, P);
+  const CorrectionReport report = ekf.CorrectCovarianceIntersection(mixed);
+  EXPECT_EQ(report.fused, 1);
+  EXPECT_EQ(report.rejected_invalid, 1);
+  // Sorted into groups by source, both are fused, one update each.
+  PoseEkf grouped(us, P);
+  EXPECT_EQ(grouped.CorrectPeersCovarianceIntersection(mixed).fused, 2);
+}
+
+// What accumulated since our estimate last left us (here: all of it, process noise) is in no
+// peer's estimate, so CI must not discount it: the update is then the plain Kalman update.
+TEST(CovarianceIntersectionUpdate, OwnIndependentPartIsNotInflated) {
+  const Pose2 us(0.0, 0.0, 0.0);
+  PoseEkf fresh(us, Eigen::Matrix3d::Identity() * 1e-12);
+  MotionPrediction still{us, Eigen::Matrix3d::Identity(), Eigen::Matrix<double, 3, 2>::Zero(),
+                         Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal()};
+  fresh.Predict(still);
+  EXPECT_TRUE(fresh.independent_covariance().isApprox(fresh.covariance(), 1e-9));
+  PoseEkf shared = fresh;
+  shared.MarkShared();
+  EXPECT_TRUE(shared.independent_covariance().isZero());
+  PoseEkf plain = fresh;
+
+  const Pose2 peer(2.0, 0.5, 0.0);
+  const Eigen::Matrix2d R = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  const Measurement m = MakeDetectorSideMeasurement(
+      {H(us, peer) + Eigen::Vector2d(0.05, 0.01), R, peer, Eigen::Matrix3d::Identity() * 0.004},
+      us, "peer");
+  ASSERT_EQ(fresh.CorrectCovarianceIntersection(m).fused, 1);
+  ASSERT_EQ(shared.CorrectCovarianceIntersection(m).fused, 1);
+  ASSERT_EQ(plain.Correct(std::span<const Measurement>(&m, 1)).fused, 1);
+  EXPECT_TRUE(fresh.covariance().isApprox(plain.covariance(), 1e-3));
+  EXPECT_LT(fresh.covariance().trace(), 0.9 * shared.covariance().trace());
 }
 
 }  // namespace
