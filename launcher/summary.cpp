@@ -104,15 +104,24 @@ std::string FormatTable(const nlohmann::ordered_json& summary) {
                 "peak [m]", "rmse [m]", "final [m]", "head [rad]", "NEES", "eta [%]");
   table += line;
   for (const auto& [mode, entry] : summary["modes"].items()) {
+    // Without an anchor the absolute frame is unobservable: the swarm-frame error is the one
+    // to read, so it gets a column (issue 3).
+    bool anchored = false;
+    for (const auto& [id, robot] : entry["robots"].items()) anchored |= robot.value("anchor", false);
     for (const auto& [id, robot] : entry["robots"].items()) {
       const std::string name = id + (robot.value("anchor", false) ? "*" : "");
-      std::snprintf(line, sizeof(line), "%-13s %6s %9s %9s %9s %10s %8s %8s\n", mode.c_str(),
+      std::snprintf(line, sizeof(line), "%-13s %6s %9s %9s %9s %10s %8s %8s", mode.c_str(),
                     name.c_str(), Cell(robot["peak_m"], "%.3f").c_str(),
                     Cell(robot["rmse_m"], "%.3f").c_str(), Cell(robot["final_m"], "%.3f").c_str(),
                     Cell(robot["heading_rmse_rad"], "%.4f").c_str(),
                     Cell(robot["nees_mean"], "%.2f").c_str(),
                     Cell(robot.value("eta_percent", nlohmann::ordered_json()), "%.1f").c_str());
       table += line;
+      if (!anchored) {
+        table += "   relative rmse " +
+                 Cell(robot.value("relative_rmse_m", nlohmann::ordered_json()), "%.3f") + " m";
+      }
+      table += "\n";
     }
     std::string band = "-";
     if (entry["nees_band"].is_array()) {

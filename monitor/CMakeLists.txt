@@ -1,5 +1,5 @@
 # Scoring core: pure (Eigen in, numbers out).
-add_library(swarm_monitor_core STATIC core/error_tracker.cpp)
+add_library(swarm_monitor_core STATIC core/error_tracker.cpp core/rigid_alignment.cpp)
 target_include_directories(swarm_monitor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_monitor_core PUBLIC swarm_geometry PRIVATE swarm_warnings)
 

@@ -90,12 +90,18 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
                                 : scenario.robot(0).id();
   std::optional<dds::Topic<swarm_msg_SensorFrame>> frame_topic;
   std::optional<dds::Reader<swarm_msg_SensorFrame>> frames;
+  // Every agent's peer detections, drawn between the robots: also only when recording.
+  std::optional<dds::Topic<swarm_msg_PeerDetection>> detection_topic;
+  std::optional<dds::Reader<swarm_msg_PeerDetection>> detections;
   if (options.record) {
     frame_topic.emplace(participant, scan_robot_id);
     frames.emplace(participant, *frame_topic);
+    detection_topic.emplace(participant);
+    detections.emplace(participant, *detection_topic);
   }
   dds::WaitSet waitset(participant);
   if (frames) waitset.AttachReader(frames->handle());
+  if (detections) waitset.AttachReader(detections->handle());
   waitset.AttachReader(truths.handle());
   waitset.AttachReader(estimates.handle());
   waitset.AttachReader(maps.handle());
@@ -161,6 +167,11 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
     if (frames) {
       frames->TakeEach([&](const swarm_msg_SensorFrame& f) {
         if (recorder) recorder->OnSensorFrame(f);
+      });
+    }
+    if (detections) {
+      detections->TakeEach([&](const swarm_msg_PeerDetection& d) {
+        if (recorder) recorder->OnPeerDetection(d);
       });
     }
     if (recorder) recorder->OnErrorRows(tracker.rows());

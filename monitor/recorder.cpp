@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "common/mcap/mcap_writer.h"
@@ -20,7 +21,13 @@ namespace pb = google::protobuf;
 
 constexpr double kEllipseScale = 2.4477;  // sqrt(chi2_2(0.95)): the 95 % ellipse's semi-axes
 constexpr double kRobotRadius_m = 0.12;   // drawn disc only
-constexpr size_t kRecentTruthSteps = 64;  // truths kept to place a late scan
+constexpr size_t kRecentTruthSteps = 64;  // truths kept to place a late scan or detection
+// Detections of one step come from every agent at its own pace; a step is drawn once a
+// detection this many steps newer arrived (lockstep keeps agents within a step or two).
+constexpr int64_t kDetectionSettleSteps = 8;
+// A drawing of the detections stays up a little longer than the 10 Hz sampling period, so a
+// sampled step without detections clears the previous lines.
+constexpr int32_t kDetectionLifetimeNs = 150000000;
 
 uint64_t StampNs(double sim_s) {
   return kRecordingEpochNs + static_cast<uint64_t>(std::llround(std::max(0.0, sim_s) * 1e9));
@@ -185,6 +192,15 @@ class Recorder::Impl {
     FlushScans();
   }
 
+  void OnPeerDetection(const swarm_msg_PeerDetection& d) {
+    if (!tracker_->IsSampled(d.step) || !std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad)) {
+      return;
+    }
+    pending_detections_[d.step].push_back(
+        PendingDetection{d.detector_id, d.target_id, d.stamp_s, d.range_m, d.bearing_rad});
+    FlushDetections(d.step);
+  }
+
   void OnErrorRows(const std::vector<ErrorRow>& rows) {
     for (; rows_recorded_ < rows.size(); ++rows_recorded_) {
       const ErrorRow& row = rows[rows_recorded_];
@@ -203,6 +219,7 @@ class Recorder::Impl {
 
   std::string Close() {
     FlushScans(/*all=*/true);
+    FlushDetections(std::numeric_limits<int64_t>::max());
     for (const auto& [robot_id, map] : unrecorded_maps_) {
       Put(RobotChannel(robot_id, "map", grid_schema_), map.first, map.second);
     }
@@ -219,6 +236,10 @@ class Recorder::Impl {
   struct PendingFix {
     int64_t step;
     double stamp_s, x, y, sigma;
+  };
+  struct PendingDetection {
+    int detector_id, target_id;
+    double stamp_s, range_m, bearing_rad;
   };
 
   template <typename Message>
@@ -319,6 +340,51 @@ class Recorder::Impl {
     }
   }
 
+  // Draws every settled step: older than `newest_step` by kDetectionSettleSteps. A detection
+  // whose detector's truth of that step is not known (long gone) is not drawn.
+  void FlushDetections(int64_t newest_step) {
+    while (!pending_detections_.empty() &&
+           (newest_step == std::numeric_limits<int64_t>::max() ||
+            pending_detections_.begin()->first + kDetectionSettleSteps <= newest_step)) {
+      const auto& [step, detections] = *pending_detections_.begin();
+      WriteDetections(step, detections);
+      pending_detections_.erase(pending_detections_.begin());
+    }
+  }
+
+  void WriteDetections(int64_t step, const std::vector<PendingDetection>& detections) {
+    const uint64_t stamp = StampNs(detections.front().stamp_s);
+    foxglove::SceneUpdate update;
+    foxglove::SceneEntity* entity = update.add_entities();
+    SetTime(entity->mutable_timestamp(), stamp);
+    entity->set_frame_id("world");
+    entity->set_id("peer_detections");
+    entity->mutable_lifetime()->set_nanos(kDetectionLifetimeNs);
+    auto* lines = entity->add_lines();
+    lines->set_type(foxglove::LinePrimitive::LINE_LIST);
+    SetPose(lines->mutable_pose(), 0.0, 0.0, 0.0);
+    lines->set_thickness(0.015);
+    SetColor(lines->mutable_color(), 0.9, 0.2, 0.7, 0.8);
+    for (const PendingDetection& d : detections) {
+      const auto robot = recent_truth_.find(d.detector_id);
+      if (robot == recent_truth_.end()) continue;
+      const auto truth = robot->second.find(step);
+      if (truth == robot->second.end()) continue;
+      const Truth& from = truth->second;
+      const double heading = from.theta + d.bearing_rad;
+      for (const auto& [x, y] :
+           {std::pair{from.x, from.y}, std::pair{from.x + d.range_m * std::cos(heading),
+                                                 from.y + d.range_m * std::sin(heading)}}) {
+        auto* p = lines->add_points();
+        p->set_x(x);
+        p->set_y(y);
+        p->set_z(0.04);
+      }
+    }
+    if (lines->points_size() == 0) return;
+    Put(Channel("/peer_detections", scene_schema_), stamp, update);
+  }
+
   void WritePeerFix(const PendingFix& fix, const Truth& me) {
     const uint64_t stamp = StampNs(fix.stamp_s);
     foxglove::SceneUpdate update;
@@ -357,6 +423,7 @@ class Recorder::Impl {
   std::map<int, std::map<int64_t, Truth>> recent_truth_;
   std::map<int64_t, PendingScan> pending_scans_;
   std::vector<PendingFix> pending_fixes_;
+  std::map<int64_t, std::vector<PendingDetection>> pending_detections_;  // by step
   std::map<int, double> last_map_s_;                                   // sim s, per robot
   std::map<int, std::pair<uint64_t, foxglove::Grid>> unrecorded_maps_;  // latest, per robot
   size_t rows_recorded_ = 0;
@@ -379,6 +446,9 @@ void Recorder::OnTruth(const swarm_msg_GroundTruth& truth) { impl_->OnTruth(trut
 void Recorder::OnEstimate(const swarm_msg_PoseEstimate& estimate) { impl_->OnEstimate(estimate); }
 void Recorder::OnMap(const swarm_msg_OccupancyMap& map) { impl_->OnMap(map); }
 void Recorder::OnSensorFrame(const swarm_msg_SensorFrame& frame) { impl_->OnSensorFrame(frame); }
+void Recorder::OnPeerDetection(const swarm_msg_PeerDetection& detection) {
+  impl_->OnPeerDetection(detection);
+}
 void Recorder::OnErrorRows(const std::vector<ErrorRow>& rows) { impl_->OnErrorRows(rows); }
 std::string Recorder::Close() { return impl_->Close(); }
 uint64_t Recorder::message_count() const { return impl_->writer().statistics().message_count; }

@@ -23,6 +23,11 @@ namespace swarm::monitor {
 //                                              the final one
 //   /robot_K/scan       foxglove.LaserScan     LiDAR of the chosen robot K, at its true pose
 //   /robot_K/peer_fix   foxglove.SceneUpdate   K's peer fixes: lines to the peers, fix point
+//   /peer_detections    foxglove.SceneUpdate   every robot's range-bearing detections of its
+//                                              peers: one line per detection, from the
+//                                              detector's true position along the measured
+//                                              bearing for the measured range (so it ends at
+//                                              the target, give or take the sensor's noise)
 // Every message is in frame "world" (x right, y up, metres, origin at the arena centre), so no
 // transforms are needed. Times: sim time mapped onto a fixed epoch, kRecordingEpochNs + t.
 // Poses, scans and errors are recorded at the monitor's sampling steps (ErrorTracker::IsSampled).
@@ -51,6 +56,7 @@ class Recorder {
   void OnEstimate(const swarm_msg_PoseEstimate& estimate);
   void OnMap(const swarm_msg_OccupancyMap& map);
   void OnSensorFrame(const swarm_msg_SensorFrame& frame);
+  void OnPeerDetection(const swarm_msg_PeerDetection& detection);
   // Records the rows of `rows` (the tracker's growing log) not recorded yet.
   void OnErrorRows(const std::vector<ErrorRow>& rows);
   // Writes the summary and closes the file. Returns "" or an error line.

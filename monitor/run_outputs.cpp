@@ -40,6 +40,7 @@ std::string WriteMetrics(const std::string& directory, const TrialFacts& facts,
     robots[std::to_string(id)] = {
         {"peak_m", NumberOrNull(s.peak_m)},
         {"rmse_m", NumberOrNull(s.rmse_m)},
+        {"relative_rmse_m", NumberOrNull(s.relative_rmse_m)},
         {"final_m", NumberOrNull(s.final_m)},
         {"heading_rmse_rad", NumberOrNull(s.heading_rmse_rad)},
         {"nees_mean", NumberOrNull(s.nees_mean)},

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/geometry/angle.h"
+#include "monitor/core/rigid_alignment.h"
 
 namespace swarm::monitor {
 
@@ -122,7 +123,28 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
       s.final_m = row.position_error_m;
     }
   }
+  // Relative errors: the rows of one sampled step (same time) form one snapshot of the swarm.
+  std::map<double, std::vector<const ErrorRow*>> snapshots;
+  for (const ErrorRow& row : rows_) snapshots[row.time_s].push_back(&row);
+  std::map<int, double> sum_sq_relative;
+  for (const auto& [time, snapshot] : snapshots) {
+    std::vector<Eigen::Vector2d> estimated, truth;
+    for (const ErrorRow* row : snapshot) {
+      estimated.push_back(row->estimate.head<2>());
+      truth.push_back(row->truth.head<2>());
+    }
+    const std::optional<Rigid2> alignment = AlignRigid2D(estimated, truth);
+    if (!alignment) continue;
+    for (size_t i = 0; i < snapshot.size(); ++i) {
+      sum_sq_relative[snapshot[i]->robot_id] +=
+          (alignment->Apply(estimated[i]) - truth[i]).squaredNorm();
+      ++stats[snapshot[i]->robot_id].relative_samples;
+    }
+  }
   for (auto& [id, s] : stats) {
+    s.relative_rmse_m = s.relative_samples > 0
+                            ? std::sqrt(sum_sq_relative[id] / s.relative_samples)
+                            : std::numeric_limits<double>::quiet_NaN();
     s.rmse_m = std::sqrt(sum_sq_position[id] / s.samples);
     s.heading_rmse_rad = std::sqrt(sum_sq_heading[id] / s.samples);
     s.nees_mean = nees_count[id] > 0 ? sum_nees[id] / nees_count[id]

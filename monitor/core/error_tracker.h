@@ -31,6 +31,11 @@ struct RobotErrorStats {
   // Samples of a 10 Hz log are far from independent: the effective count n / tau, with tau the
   // integrated autocorrelation time of the NEES series, is what a consistency band may use.
   double nees_effective_samples = 0.0;
+  // Position RMSE within the swarm: at every sampled step the estimated swarm is first moved
+  // onto the true one by the best rigid 2-D motion (AlignRigid2D), which takes out the common
+  // frame that relative measurements cannot observe. NaN with fewer than 2 robots per sample.
+  double relative_rmse_m = 0.0;
+  int relative_samples = 0;
   int samples = 0;
   int64_t fused = 0;     // from the robot's last estimate
   int64_t gated = 0;

@@ -29,6 +29,18 @@ foreach(mode odometry imu greedy)
   set_tests_properties(mcap_validate_${mode} PROPERTIES FIXTURES_REQUIRED mcap_run LABELS mcap
                        TIMEOUT 120)
 endforeach()
+# The swarm scenario's peer detections are drawn between the robots (/peer_detections).
+set(swarm_run_dir ${CMAKE_CURRENT_BINARY_DIR}/swarm_run)
+add_test(NAME mcap_swarm_run
+         COMMAND $<TARGET_FILE:swarm> run --scenario swarm --mode greedy-ci --duration 20
+                 --out ${swarm_run_dir} --quiet)
+set_tests_properties(mcap_swarm_run PROPERTIES FIXTURES_SETUP mcap_swarm LABELS mcap TIMEOUT 180
+                     RUN_SERIAL TRUE)
+add_test(NAME mcap_validate_swarm
+         COMMAND ${SWARM_NODE} ${validator} ${swarm_run_dir}/greedy-ci/recording.mcap
+                 --expect-topic /peer_detections --expect-topic /robot_6/estimate)
+set_tests_properties(mcap_validate_swarm PROPERTIES FIXTURES_REQUIRED mcap_swarm LABELS mcap
+                     TIMEOUT 120)
 add_test(NAME mcap_truncated_reported
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/truncated_test.sh ${SWARM_NODE} ${validator}
                  ${run_dir}/greedy/recording.mcap ${CMAKE_CURRENT_BINARY_DIR}/truncated)

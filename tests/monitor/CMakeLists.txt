@@ -1,0 +1,2 @@
+swarm_add_test(rigid_alignment_test SOURCES core/rigid_alignment_test.cpp LIBS swarm_monitor_core)
+swarm_add_test(error_tracker_test SOURCES core/error_tracker_test.cpp LIBS swarm_monitor_core)
