@@ -34,11 +34,9 @@ void AgentPipeline::FusePeers(const StepInput& input) {
     Count(ekf_.Correct(measurements_, options_.gate_probability), true);
     return;
   }
-  // Split covariance intersection, one update per peer estimate: each peer may share
-  // information with us (and with the others) in a way nobody tracks.
+  // Covariance intersection one peer measurement at a time: each may share information with
+  // us (and with the others) in a way nobody tracks.
   Count(ekf_.CorrectPeersCovarianceIntersection(measurements_, options_.gate_probability), true);
-  // Those peers used our estimate of that step too: from now on it may come back.
-  ekf_.MarkShared();
 }
 
 void AgentPipeline::Process(const StepInput& input) {

@@ -225,13 +225,15 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
 }
 
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measurement,
-                                                        double gate_probability) {
+                                                        double gate_probability,
+                                                        bool split_own_covariance) {
   return CorrectCovarianceIntersection(std::span<const Measurement>(&measurement, 1),
-                                       gate_probability);
+                                       gate_probability, split_own_covariance);
 }
 
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                        double gate_probability) {
+                                                        double gate_probability,
+                                                        bool split_own_covariance) {
   CorrectionReport report;
   const bool joint = group.size() > 1;
   const Measurement::SharedSource* source = nullptr;
@@ -321,9 +323,10 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
     report.rejected_invalid += static_cast<int>(accepted.size());
     return report;
   }
-  // Our own P splits the same way: P_independent_ (built since our estimate last left us)
-  // cannot be in any peer's estimate and is not inflated; P(omega) = P_d / omega + P_i.
-  const Eigen::Matrix3d& P_i = P_independent_;
+  // Our own P may split the same way: P_independent_ (built since our estimate last left us)
+  // cannot be in any peer's estimate and need not be inflated; P(omega) = P_d / omega + P_i.
+  const Eigen::Matrix3d P_i =
+      split_own_covariance ? P_independent_ : Eigen::Matrix3d::Zero().eval();
   const Eigen::Matrix3d P_d = P_ - P_i;
   const auto inflated_P = [&](double omega) -> Eigen::Matrix3d { return P_d / omega + P_i; };
   const auto fused_trace = [&](double omega) {
@@ -363,7 +366,8 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
 }
 
 CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
-    std::span<const Measurement> measurements, double gate_probability) {
+    std::span<const Measurement> measurements, double gate_probability,
+    const CiOptions& options) {
   // Group by source in arrival order; a measurement without one is a group of its own.
   struct Group {
     std::vector<Measurement> members;
@@ -372,7 +376,7 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
   std::vector<Group> groups;
   for (const Measurement& measurement : measurements) {
     Group* into = nullptr;
-    if (measurement.shared_source) {
+    if (options.joint_per_source && measurement.shared_source) {
       for (Group& group : groups) {
         const auto& first = group.members.front().shared_source;
         if (first && SameSource(*first, *measurement.shared_source)) {
@@ -400,7 +404,8 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
   });
   CorrectionReport total;
   for (const Group& group : groups) {
-    const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability);
+    const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability,
+                                                                  options.split_own_covariance);
     total.fused += report.fused;
     total.gated += report.gated;
     total.rejected_invalid += report.rejected_invalid;

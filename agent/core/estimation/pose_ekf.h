@@ -17,6 +17,18 @@ struct CorrectionReport {
   double nis = 0;            // normalised innovation squared of the stacked update
 };
 
+// How split CI may use what it knows of the correlation's structure. Both are consistent
+// and less conservative than the defaults, yet measured here to cost position RMSE (see the
+// README: the pose-only model misses the terrain's bias, and CI's discount compensates).
+struct CiOptions {
+  // Fuse the measurements carrying one peer estimate (Measurement::shared_source) jointly,
+  // one omega; otherwise one update, one omega per measurement.
+  bool joint_per_source = false;
+  // Leave independent_covariance() uninflated. Only for a caller that calls MarkShared()
+  // whenever its estimate may have reached a peer.
+  bool split_own_covariance = false;
+};
+
 // Extended Kalman filter on the planar pose (x [m], y [m], theta [rad]).
 class PoseEkf {
  public:
@@ -38,21 +50,23 @@ class PoseEkf {
   // omega P^-1 + H^T (R - R_shared + R_shared / (1 - omega))^-1 H, omega in (0, 1) minimising
   // the trace of the result. Consistent whatever the correlation; gated like Correct().
   CorrectionReport CorrectCovarianceIntersection(const Measurement& measurement,
-                                                 double gate_probability = 0.99);
+                                                 double gate_probability = 0.99,
+                                                 bool split_own_covariance = false);
 
   // The same for a group of measurements that all carry ONE shared source
   // (Measurement::shared_source, equal for all): one omega for the group, the source's error
   // stacked with its cross-correlations J_i P_o J_j^T, the sensors' noises independent.
   // Each member is gated on its own; members without that source are refused as invalid.
   CorrectionReport CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                 double gate_probability = 0.99);
+                                                 double gate_probability = 0.99,
+                                                 bool split_own_covariance = false);
 
-  // A step's peer measurements by split CI: grouped by shared source (a peer's estimate),
-  // one update per group, the groups with the largest shared uncertainty first, so that the
-  // cleanest evidence (a beacon's) is fused last and not discounted by later updates.
-  // Measurements without a source are fused one by one with their own omega.
+  // A step's peer measurements by split CI, one update per measurement (or per source, see
+  // CiOptions), those with the largest shared uncertainty first, so that the cleanest
+  // evidence (a beacon's) is fused last and not discounted by the updates after it.
   CorrectionReport CorrectPeersCovarianceIntersection(std::span<const Measurement> measurements,
-                                                      double gate_probability = 0.99);
+                                                      double gate_probability = 0.99,
+                                                      const CiOptions& options = CiOptions());
 
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
@@ -61,7 +75,7 @@ class PoseEkf {
   // part of its error may come back inside a peer's, so none of P counts as independent.
   void MarkShared() { P_independent_.setZero(); }
   // The part of P accumulated since the last MarkShared() (process noise, own sensors):
-  // independent of every peer's estimate, so split CI does not inflate it.
+  // independent of every peer's estimate, so split CI need not inflate it.
   const Eigen::Matrix3d& independent_covariance() const { return P_independent_; }
 
   // Same preconditions as the constructor. Everything is then taken as possibly shared.

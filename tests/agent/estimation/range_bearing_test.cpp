@@ -80,7 +80,9 @@ TEST(RangeBearing, StackedUpdateWithZeroOneAndManyPeers) {
     }
     EXPECT_LT(ekf.covariance().trace(), previous_trace) << k << " peers";
     previous_trace = ekf.covariance().trace();
-    if (k >= 2) EXPECT_LT((ekf.state().head<2>() - truth.head<2>()).norm(), 0.05) << k << " peers";
+    if (k >= 2) {
+      EXPECT_LT((ekf.state().head<2>() - truth.head<2>()).norm(), 0.05) << k << " peers";
+    }
   }
 }
 
@@ -179,7 +181,8 @@ TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
     const std::vector<Measurement> both = {MakeTargetSideMeasurement(saw_us, us, "saw_us"),
                                            MakeDetectorSideMeasurement(we_saw, us, "we_saw")};
     PoseEkf ci(us, P_us), naive(us, P_us);
-    const CorrectionReport report = ci.CorrectPeersCovarianceIntersection(both, 1.0);
+    const CorrectionReport report =
+        ci.CorrectPeersCovarianceIntersection(both, 1.0, {.joint_per_source = true});
     ASSERT_EQ(report.fused, 2);
     naive.Correct(both, 1.0);
     ci_sum += nees(ci, us_true);
@@ -204,7 +207,8 @@ TEST(CovarianceIntersectionUpdate, GroupOfDifferentSourcesIsRefused) {
   EXPECT_EQ(report.rejected_invalid, 1);
   // Sorted into groups by source, both are fused, one update each.
   PoseEkf grouped(us, P);
-  EXPECT_EQ(grouped.CorrectPeersCovarianceIntersection(mixed).fused, 2);
+  EXPECT_EQ(grouped.CorrectPeersCovarianceIntersection(mixed, 0.99, {.joint_per_source = true}).fused,
+            2);
 }
 
 // What accumulated since our estimate last left us (here: all of it, process noise) is in no
@@ -226,8 +230,8 @@ TEST(CovarianceIntersectionUpdate, OwnIndependentPartIsNotInflated) {
   const Measurement m = MakeDetectorSideMeasurement(
       {H(us, peer) + Eigen::Vector2d(0.05, 0.01), R, peer, Eigen::Matrix3d::Identity() * 0.004},
       us, "peer");
-  ASSERT_EQ(fresh.CorrectCovarianceIntersection(m).fused, 1);
-  ASSERT_EQ(shared.CorrectCovarianceIntersection(m).fused, 1);
+  ASSERT_EQ(fresh.CorrectCovarianceIntersection(m, 0.99, /*split_own_covariance=*/true).fused, 1);
+  ASSERT_EQ(shared.CorrectCovarianceIntersection(m, 0.99, /*split_own_covariance=*/true).fused, 1);
   ASSERT_EQ(plain.Correct(std::span<const Measurement>(&m, 1)).fused, 1);
   EXPECT_TRUE(fresh.covariance().isApprox(plain.covariance(), 1e-3));
   EXPECT_LT(fresh.covariance().trace(), 0.9 * shared.covariance().trace());
