@@ -42,14 +42,7 @@ estimation::CorrectionReport AgentPipeline::FusePeerItems(const std::vector<Peer
   }
   // Covariance intersection one peer measurement at a time: each may share information with
   // us (and with the others) in a way nobody tracks.
-  estimation::CorrectionReport total;
-  for (const estimation::Measurement& measurement : measurements_) {
-    const auto report = ekf_.CorrectCovarianceIntersection(measurement, options_.gate_probability);
-    total.fused += report.fused;
-    total.gated += report.gated;
-    total.rejected_invalid += report.rejected_invalid;
-  }
-  return total;
+  return ekf_.CorrectPeersCovarianceIntersection(measurements_, options_.gate_probability);
 }
 
 void AgentPipeline::FuseEntry(HistoryEntry& entry) {
