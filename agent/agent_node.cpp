@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <thread>
 
 #include "agent/agent_messages.h"
 #include "agent/comms/virtual_channel.h"
@@ -72,6 +73,24 @@ int RunAgentNode(const AgentNodeOptions& options) {
   waitset.AttachReader(peer_estimates.handle());
   waitset.AttachReader(detections.handle());
   int64_t rejected_peer_samples = 0;
+
+  // Volatile topics reach only readers already matched: READY waits until our estimates and
+  // detections have every reader they will have (the other agents, the world, the monitor), so
+  // step 0 is heard by all and a lockstep run is the same every time. Bounded: a peer that
+  // never comes is the lockstep stall rule's business.
+  {
+    const int peer_count = scenario.robot_size() - 1;
+    const auto give_up = Clock::now() + std::chrono::duration<double>(scenario.timing().startup_timeout_s());
+    while (!StopRequested() && Clock::now() < give_up &&
+           (estimates.MatchedReaders() < peer_count + 2 ||
+            detections_out.MatchedReaders() < peer_count)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (estimates.MatchedReaders() < peer_count + 2) {
+      spdlog::warn("agent {}: only {} of {} estimate readers matched at start; going on",
+                   options.robot_id, estimates.MatchedReaders(), peer_count + 2);
+    }
+  }
 
   dds::PublishStatus(status, swarm_msg_ROLE_AGENT, options.robot_id, swarm_msg_STATE_READY, -1,
                      0.0);
