@@ -177,6 +177,7 @@ int Sweep(int argc, char** argv) {
   flags.Add("--duration", &options.duration_s, "simulated seconds per cell; 0: as in the scenario");
   flags.Add("--jobs", &options.jobs, "cells run at once");
   flags.Add("--cell-timeout", &options.cell_timeout_s, "seconds before a cell is stopped as hung");
+  flags.Add("--resume", &options.resume, "keep cells of --out that already have a summary.json");
   if (const auto exit_code = flags.ParseOrExitCode(argc, argv, 2)) return *exit_code;
   if (options.mode != "greedy-ci" && options.mode != "greedy-naive" && options.mode != "greedy") {
     std::fprintf(stderr, "swarm sweep: --mode must be greedy-ci, greedy-naive or greedy\n");

@@ -129,8 +129,14 @@ int RunSweep(const SweepOptions& options, const std::vector<SweepCell>& cells) {
       return kExitInterrupted;
     }
     while (next < cells.size() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
-      auto group = std::make_unique<ProcessGroup>();
       const SweepCell& cell = cells[next];
+      if (options.resume &&
+          fs::exists(options.out_dir + "/cells/" + cell.name + "/summary.json")) {
+        ++next;
+        ++done;
+        continue;
+      }
+      auto group = std::make_unique<ProcessGroup>();
       const std::string spawn_error = group->Spawn(
           {cell.name, options.swarm_binary, RunArgs(options, cell),
            options.out_dir + "/cells/" + cell.name + ".log", false});

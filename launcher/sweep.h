@@ -24,6 +24,7 @@ struct SweepOptions {
   int jobs = 2;
   std::string swarm_binary;    // this executable
   double cell_timeout_s = 3600.0;
+  bool resume = false;         // keep cells that already have a summary.json
 };
 
 // The grid: loss {0, .25, .5, .75, .9, 1} x latency {0, 100, 500, 2000} ms, a burst

@@ -94,7 +94,13 @@ std::string WriteSweepOutputs(const std::string& directory, const std::vector<Sw
   // RMSE against loss, one line per latency; imu-only and centralized as dashed references.
   constexpr double kW = 640, kH = 400, kLeft = 60, kRight = 150, kTop = 20, kBottom = 50;
   double y_max = 0.0;
-  for (const SweepResult& r : results) if (r.ok) y_max = std::max(y_max, r.mean_rmse_m);
+  // Scaled to what is drawn: the late-policy cells (fusing late as current can be far worse)
+  // are in the table, not on the plot.
+  for (const SweepResult& r : results) {
+    if (r.ok && (r.cell.row == "grid" || r.cell.row == "baseline")) {
+      y_max = std::max(y_max, r.mean_rmse_m);
+    }
+  }
   y_max = y_max > 0.0 ? 1.1 * y_max : 1.0;
   const auto sx = [&](double loss) { return kLeft + loss * (kW - kLeft - kRight); };
   const auto sy = [&](double rmse) { return kTop + (1.0 - rmse / y_max) * (kH - kTop - kBottom); };
@@ -122,7 +128,8 @@ std::string WriteSweepOutputs(const std::string& directory, const std::vector<Sw
     if (r.cell.row == "grid" && r.ok) by_latency[r.cell.latency_ms].push_back(&r);
   }
   int series = 0;
-  double legend_y = kTop + 10;
+  // The legend sits low in the right margin; the baselines' labels sit at their own heights.
+  double legend_y = kH - kBottom - 18.0 * static_cast<double>(by_latency.size()) + 12.0;
   for (auto& [latency, points] : by_latency) {
     std::sort(points.begin(), points.end(),
               [](const SweepResult* a, const SweepResult* b) { return a->cell.loss < b->cell.loss; });
