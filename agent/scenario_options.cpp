@@ -17,6 +17,12 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
                                    : estimation::MotionNoiseOptions::Model::kWheelSlip;
   options.motion_noise.slip_sigma = estimator.slip_sigma();
   options.motion_noise.scale_sigma = estimator.scale_sigma();
+  if (estimator.wheel_scale_model() == config::Estimator::CONSIDER &&
+      estimator.wheel_scale_sigma() > 0.0) {
+    // The consider states carry the bias; the white stand-in would count it twice.
+    options.wheel_scale_sigma = estimator.wheel_scale_sigma();
+    options.motion_noise.scale_sigma = 0.0;
+  }
   options.imu_sigma_rad = estimator.imu_sigma_rad();
   options.gate_probability = estimator.gate_probability();
 

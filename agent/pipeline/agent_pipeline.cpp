@@ -15,7 +15,7 @@ bool IsGreedy(AgentMode mode) {
 AgentPipeline::AgentPipeline(const PipelineOptions& options, const Pose2& start_pose,
                              const Eigen::Matrix3d& start_covariance)
     : options_(options),
-      ekf_(start_pose, start_covariance),
+      ekf_(start_pose, start_covariance, options.wheel_scale_sigma),
       mapper_(options.grid, options.mapper) {}
 
 void AgentPipeline::Count(const estimation::CorrectionReport& report, bool peer) {
@@ -95,13 +95,13 @@ std::optional<size_t> AgentPipeline::Find(int64_t step) const {
 void AgentPipeline::Replay(size_t from_index) {
   ++totals_.replays;
   HistoryEntry& first = history_[from_index];
-  ekf_.Reset(first.pose, first.covariance);
+  ekf_.Restore(first.pose, first.covariance);
   for (size_t i = from_index; i < history_.size(); ++i) {
     HistoryEntry& entry = history_[i];
     if (i > from_index) {
       OwnStep(entry.odometry, entry.imu_yaw_rad, entry.peer_fix_xy_m, entry.peer_fix_sigma_m);
       entry.pose = ekf_.state();
-      entry.covariance = ekf_.covariance();
+      entry.covariance = ekf_.augmented_covariance();
       ++totals_.replayed_steps;
     }
     FuseEntry(entry);
@@ -143,7 +143,7 @@ std::vector<LateFate> AgentPipeline::Process(const StepInput& input) {
     HistoryEntry entry;
     entry.step = input.step;
     entry.pose = ekf_.state();
-    entry.covariance = ekf_.covariance();
+    entry.covariance = ekf_.augmented_covariance();
     entry.odometry = input.odometry;
     entry.imu_yaw_rad = input.imu_yaw_rad;
     entry.peer_fix_xy_m = input.peer_fix_xy_m;

@@ -44,6 +44,9 @@ struct PipelineOptions {
   double step_s = 0.032;
   DiffDriveGeometry geometry;
   estimation::MotionNoiseOptions motion_noise;
+  // > 0: the EKF carries Schmidt consider states for the wheels' scale errors with this prior
+  // (1 sigma, fraction of travel), and motion_noise.scale_sigma should be 0. 0: none.
+  double wheel_scale_sigma = 0.0;
   double imu_sigma_rad = 0.02;
   double gate_probability = 0.99;
   mapping::OccupancyGridOptions grid;
@@ -82,6 +85,9 @@ class AgentPipeline {
 
   const Pose2& pose() const { return ekf_.state(); }
   const Eigen::Matrix3d& covariance() const { return ekf_.covariance(); }
+  estimation::AugmentedCovariance augmented_covariance() const {
+    return ekf_.augmented_covariance();
+  }
   const StepTotals& totals() const { return totals_; }
   const mapping::OccupancyGrid& grid() const { return mapper_.grid(); }
 
@@ -91,7 +97,7 @@ class AgentPipeline {
   struct HistoryEntry {
     int64_t step = 0;
     Pose2 pose;                    // after this step's own corrections, before its peer items
-    Eigen::Matrix3d covariance;
+    estimation::AugmentedCovariance covariance;  // all of it, the consider states' part too
     estimation::WheelOdometry odometry{0.0, 0.0};
     double imu_yaw_rad = 0.0;
     std::optional<Eigen::Vector2d> peer_fix_xy_m;

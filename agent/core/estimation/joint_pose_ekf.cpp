@@ -33,7 +33,7 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   // Only robot `index` moves: pose_i = F pose_i + B b_i (+ noise), B = G diag(travel), so
   // its rows and columns get [F B], its block also Q.
   if (has_scale_errors()) {
-    const Eigen::Matrix<double, 3, 2> B = prediction.G * prediction.travel_m.asDiagonal();
+    const Eigen::Matrix<double, 3, 2>& B = prediction.B;
     const Eigen::Index bias = scale_at(index);
     const Eigen::MatrixXd rows =
         prediction.F * P_.middleRows(at, 3) + B * P_.middleRows(bias, 2);

@@ -55,6 +55,7 @@ MotionPrediction PredictMotion(const Pose2& x, const WheelOdometry& u,
   d_a_by_wheels << 0.5, 0.5,  //
       -1.0 / base, 1.0 / base;
   prediction.G = by_d_a * d_a_by_wheels;
+  prediction.B = prediction.G * prediction.travel_m.asDiagonal();
 
   switch (noise.model) {
     case MotionNoiseOptions::Model::kConstant:

@@ -36,6 +36,9 @@ struct MotionPrediction {
   Eigen::Matrix3d F;              // d f / d x at the prior
   Eigen::Matrix<double, 3, 2> G;  // d f / d (left_m, right_m): wheel ground travel [m]
   Eigen::Matrix3d Q;              // process noise added this step
+  // d f / d (b_left, b_right): the wheels' scale errors, ground travel = travel_m * (1 + b).
+  // G diag(travel_m); what a filter with wheel-scale consider states propagates them with.
+  Eigen::Matrix<double, 3, 2> B = Eigen::Matrix<double, 3, 2>::Zero();
   Eigen::Vector2d travel_m = Eigen::Vector2d::Zero();  // (left, right) travel the encoders read
 };
 

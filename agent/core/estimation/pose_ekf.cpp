@@ -117,7 +117,12 @@ double MinimizeUnimodal(const Cost& cost, double low, double high, double tolera
 
 }  // namespace
 
-PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0) { Reset(x0, P0); }
+PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma) {
+  assert(std::isfinite(wheel_scale_sigma) && wheel_scale_sigma >= 0.0);
+  consider_ = wheel_scale_sigma > 0.0;
+  P_scale_ = Eigen::Matrix2d::Identity() * wheel_scale_sigma * wheel_scale_sigma;
+  Reset(x0, P0);
+}
 
 void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   assert(x.allFinite());
@@ -125,13 +130,38 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_ = x;
   x_[kTheta] = Wrapped(x_[kTheta]);
   P_ = Symmetrized(P);
+  C_.setZero();
   P_independent_ = Eigen::Matrix3d::Zero();  // whatever came before may be known to others
+}
+
+void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P) {
+  Reset(x, P.topLeftCorner<3, 3>());
+  if (consider_) C_ = P.topRightCorner<3, 2>();
+}
+
+AugmentedCovariance PoseEkf::augmented_covariance() const {
+  AugmentedCovariance P = AugmentedCovariance::Zero();
+  P.topLeftCorner<3, 3>() = P_;
+  P.topRightCorner<3, 2>() = C_;
+  P.bottomLeftCorner<2, 3>() = C_.transpose();
+  P.bottomRightCorner<2, 2>() = P_scale_;
+  return P;
 }
 
 void PoseEkf::Predict(const MotionPrediction& prediction) {
   x_ = prediction.mean;
   x_[kTheta] = Wrapped(x_[kTheta]);
-  P_ = Symmetrized(prediction.F * P_ * prediction.F.transpose() + prediction.Q);
+  if (consider_) {
+    // [pose; b] = [F B; 0 I] [pose; b] + noise: the augmented F P F^T, expanded by blocks.
+    const Eigen::Matrix3d& F = prediction.F;
+    const Eigen::Matrix<double, 3, 2>& B = prediction.B;
+    const Eigen::Matrix3d FCBt = F * C_ * B.transpose();
+    P_ = Symmetrized(F * P_ * F.transpose() + FCBt + FCBt.transpose() +
+                     B * P_scale_ * B.transpose() + prediction.Q);
+    C_ = F * C_ + B * P_scale_;
+  } else {
+    P_ = Symmetrized(prediction.F * P_ * prediction.F.transpose() + prediction.Q);
+  }
   P_independent_ =
       Symmetrized(prediction.F * P_independent_ * prediction.F.transpose() + prediction.Q);
 }
@@ -216,9 +246,12 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   // (6) Joseph form P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive
   //     definite under rounding and for any gain, unlike (I - K H) P.
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
+  //     With consider states the augmented Joseph form leaves P_b alone and gives
+  //     C = (I - K H) C: b has no gain and H no b columns.
   P_ = Symmetrized(I_KH * P_ * I_KH.transpose() + K * R * K.transpose());
   P_independent_ = Symmetrized(I_KH * P_independent_ * I_KH.transpose() +
                                K * R_independent * K.transpose());
+  if (consider_) C_ = I_KH * C_;
 
   report.fused = static_cast<int>(accepted.size());
   return report;
@@ -361,6 +394,9 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
   P_ = Symmetrized(I_KH * P_ci * I_KH.transpose() + K * R_ci * K.transpose());
   P_independent_ =
       Symmetrized(I_KH * P_i * I_KH.transpose() + K * R_independent * K.transpose());
+  // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
+  // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
+  if (consider_) C_ = I_KH * C_;
   report.fused = static_cast<int>(accepted.size());
   return report;
 }

@@ -29,13 +29,26 @@ struct CiOptions {
   bool split_own_covariance = false;
 };
 
+// The filter's full covariance, (x, y, theta, b_left, b_right): the pose, and the wheel-scale
+// consider states (zero when the filter has none).
+using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
+
 // Extended Kalman filter on the planar pose (x [m], y [m], theta [rad]).
+//
+// With `wheel_scale_sigma` > 0 it also carries the two Schmidt consider states of its
+// JointPoseEkf counterpart: the left and right wheel-scale errors b (ground travel = encoder
+// travel * (1 + b), b ~ N(0, sigma^2), constant). They are never estimated (zero gain rows,
+// mean 0), so the pose estimate and the 3x3 covariance() stay what peers need; but their
+// cross-covariance C with the pose is propagated and updated, so P covers the bias and the
+// gains know that the odometry error is correlated over time. Split CI inflates only the pose
+// block: the shared part of a peer measurement is taken as uncorrelated with our wheels.
 class PoseEkf {
  public:
-  // `P0` must be symmetric positive definite, `x0` finite.
-  PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0);
+  // `P0` must be symmetric positive definite, `x0` finite, `wheel_scale_sigma` >= 0.
+  PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma = 0.0);
 
-  // x = f(x, u), P = F P F^T + Q. `prediction` must be computed from state().
+  // x = f(x, u), P = F P F^T + Q; with consider states also P += F C B^T + B C^T F^T +
+  // B P_b B^T and C = F C + B P_b. `prediction` must be computed from state().
   void Predict(const MotionPrediction& prediction);
 
   // The greedy step: fuses every valid, gate-passing measurement in one stacked update,
@@ -70,6 +83,10 @@ class PoseEkf {
 
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
+  bool considers_wheel_scale() const { return consider_; }
+  // Cross-covariance of the pose with (b_left, b_right); zero without consider states.
+  const Eigen::Matrix<double, 3, 2>& pose_scale_covariance() const { return C_; }
+  AugmentedCovariance augmented_covariance() const;
 
   // Our estimate has been given to others (a peer fused it, or may have): from now on any
   // part of its error may come back inside a peer's, so none of P counts as independent.
@@ -78,12 +95,19 @@ class PoseEkf {
   // independent of every peer's estimate, so split CI need not inflate it.
   const Eigen::Matrix3d& independent_covariance() const { return P_independent_; }
 
-  // Same preconditions as the constructor. Everything is then taken as possibly shared.
+  // Same preconditions as the constructor. Everything is then taken as possibly shared; the
+  // pose is taken as uncorrelated with the consider states, whose prior stays.
   void Reset(const Pose2& x, const Eigen::Matrix3d& P);
+  // Back to a state saved with state() and augmented_covariance() (a replay): exact, the
+  // consider states' part included. Everything is then taken as possibly shared.
+  void Restore(const Pose2& x, const AugmentedCovariance& P);
 
  private:
   Pose2 x_;
   Eigen::Matrix3d P_;
+  bool consider_ = false;
+  Eigen::Matrix<double, 3, 2> C_ = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Matrix2d P_scale_ = Eigen::Matrix2d::Zero();  // prior of b, never updated
   Eigen::Matrix3d P_independent_ = Eigen::Matrix3d::Zero();  // P_i <= P
 };
 

@@ -66,6 +66,25 @@ TEST(PredictMotion, JacobiansMatchFiniteDifferences) {
   }
 }
 
+TEST(PredictMotion, ScaleJacobianMatchesFiniteDifferences) {
+  // Ground travel = encoder travel * (1 + b): B = d f / d (b_left, b_right) at b = 0. The
+  // step keeps the perturbed turn well above where the arc formula cancels.
+  constexpr double kStep = 1e-4;
+  for (const Case& c : kCases) {
+    const WheelOdometry u{c.left_m / kGeometry.wheel_radius_m,
+                          c.right_m / kGeometry.wheel_radius_m};
+    const MotionPrediction prediction = PredictMotion(c.x, u, kGeometry, MotionNoiseOptions{});
+    Eigen::Matrix<double, 3, 2> B_numeric;
+    B_numeric.col(0) = Difference(MeanAfter(c.x, c.left_m * (1 + kStep), c.right_m),
+                                  MeanAfter(c.x, c.left_m * (1 - kStep), c.right_m)) /
+                       (2 * kStep);
+    B_numeric.col(1) = Difference(MeanAfter(c.x, c.left_m, c.right_m * (1 + kStep)),
+                                  MeanAfter(c.x, c.left_m, c.right_m * (1 - kStep))) /
+                       (2 * kStep);
+    EXPECT_LT((prediction.B - B_numeric).cwiseAbs().maxCoeff(), 1e-7) << "x = " << c.x.transpose();
+  }
+}
+
 TEST(PredictMotion, MeanIsTheExactArc) {
   for (const Case& c : kCases) {
     const Pose2 expected = IntegrateDiffDrive(c.x, c.left_m, c.right_m, kGeometry.wheel_base_m);

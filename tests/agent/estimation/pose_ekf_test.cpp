@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "agent/core/estimation/range_bearing.h"
 #include "common/geometry/angle.h"
 
 namespace swarm::estimation {
@@ -198,6 +200,165 @@ TEST(PoseEkf, ResetReplacesStateAndCovariance) {
   ekf.Reset(Pose2(1.0, 2.0, 4.0), 0.5 * Eigen::Matrix3d::Identity());
   EXPECT_NEAR(ekf.state()[kTheta], 4.0 - 2 * std::numbers::pi, 1e-12);
   EXPECT_EQ(ekf.covariance(), 0.5 * Eigen::Matrix3d::Identity());
+}
+
+// --- Wheel-scale consider states -------------------------------------------------------------
+
+constexpr double kScaleSigma = 0.0125;
+
+// The augmented covariance propagated by the 5x5 model [pose; b] -> [F B; 0 I] [pose; b].
+AugmentedCovariance PropagateAugmented(const AugmentedCovariance& P,
+                                       const MotionPrediction& prediction) {
+  AugmentedCovariance F = AugmentedCovariance::Identity();
+  F.topLeftCorner<3, 3>() = prediction.F;
+  F.topRightCorner<3, 2>() = prediction.B;
+  AugmentedCovariance Q = AugmentedCovariance::Zero();
+  Q.topLeftCorner<3, 3>() = prediction.Q;
+  return F * P * F.transpose() + Q;
+}
+
+TEST(PoseEkf, ConsiderPredictionIsTheAugmentedOne) {
+  const DiffDriveGeometry geometry;
+  MotionNoiseOptions noise;
+  noise.scale_sigma = 0.0;
+  PoseEkf ekf(Pose2(0.5, -1.0, 0.3), kP0 * 1e-2, kScaleSigma);
+  AugmentedCovariance expected = ekf.augmented_covariance();
+  const Eigen::Matrix2d scale_prior = expected.bottomRightCorner<2, 2>();
+  EXPECT_TRUE(scale_prior.isApprox(Eigen::Matrix2d::Identity() * kScaleSigma * kScaleSigma));
+  for (int step = 0; step < 50; ++step) {
+    const WheelOdometry u{0.15, step < 25 ? 0.15 : 0.2};
+    const MotionPrediction prediction = PredictMotion(ekf.state(), u, geometry, noise);
+    expected = PropagateAugmented(expected, prediction);
+    ekf.Predict(prediction);
+  }
+  EXPECT_LT((ekf.augmented_covariance() - expected).cwiseAbs().maxCoeff(), 1e-15);
+  // The bias made x and y uncertain far beyond the slip noise.
+  PoseEkf white(Pose2(0.5, -1.0, 0.3), kP0 * 1e-2);
+  for (int step = 0; step < 50; ++step) {
+    white.Predict(PredictMotion(white.state(), {0.15, step < 25 ? 0.15 : 0.2}, geometry, noise));
+  }
+  EXPECT_GT(ekf.covariance().trace(), white.covariance().trace() + 1e-6);
+  EXPECT_TRUE(white.pose_scale_covariance().isZero());
+  const AugmentedCovariance white_P = white.augmented_covariance();
+  EXPECT_TRUE(white_P.rightCols<2>().isZero());
+}
+
+TEST(PoseEkf, ConsiderStatesAreNotUpdatedAndTheirCrossCovarianceIs) {
+  const DiffDriveGeometry geometry;
+  MotionNoiseOptions noise;
+  noise.scale_sigma = 0.0;
+  PoseEkf ekf(Pose2::Zero(), kP0 * 1e-3, kScaleSigma);
+  for (int step = 0; step < 40; ++step) {
+    ekf.Predict(PredictMotion(ekf.state(), {0.16, 0.17}, geometry, noise));
+  }
+  const AugmentedCovariance prior = ekf.augmented_covariance();
+
+  // The stacked update, against the 5-state Joseph form with the b rows of K zeroed.
+  const std::vector<Measurement> batch = {
+      MakeHeadingMeasurement(ekf.state()[kTheta] + 0.01, 0.02),
+      MakePositionFix(ekf.state().head<2>() + Eigen::Vector2d(0.02, -0.01),
+                      Eigen::Matrix2d::Identity() * 1e-4, "fix")};
+  Eigen::Matrix<double, 3, 5> H = Eigen::Matrix<double, 3, 5>::Zero();
+  H(0, kTheta) = 1.0;
+  H(1, kX) = 1.0;
+  H(2, kY) = 1.0;
+  const Eigen::Matrix3d R = Eigen::Vector3d(4e-4, 1e-4, 1e-4).asDiagonal();
+  Eigen::Matrix<double, 5, 3> K =
+      prior * H.transpose() * (H * prior * H.transpose() + R).inverse();
+  K.bottomRows<2>().setZero();
+  const AugmentedCovariance I_KH = AugmentedCovariance::Identity() - K * H;
+  const AugmentedCovariance expected = I_KH * prior * I_KH.transpose() + K * R * K.transpose();
+  ASSERT_EQ(ekf.Correct(batch, 1.0).fused, 2);
+  const AugmentedCovariance posterior = ekf.augmented_covariance();
+  EXPECT_LT((posterior - expected).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::Matrix2d prior_scale = prior.bottomRightCorner<2, 2>();
+  const Eigen::Matrix2d posterior_scale = posterior.bottomRightCorner<2, 2>();
+  EXPECT_EQ(posterior_scale, prior_scale);
+  const double prior_cross = prior.topRightCorner<3, 2>().norm();
+  const double posterior_cross = posterior.topRightCorner<3, 2>().norm();
+  EXPECT_LT(posterior_cross, prior_cross);
+
+  // Split CI leaves them alone too, and the augmented covariance stays positive definite.
+  PeerSightingInput sighting;
+  sighting.range_bearing = Eigen::Vector2d(2.0, 0.05);
+  sighting.sensor_covariance = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  sighting.other_pose = Pose2(ekf.state()[kX] + 2.0, ekf.state()[kY], 0.0);
+  sighting.other_covariance = Eigen::Matrix3d::Identity() * 1e-3;
+  const Measurement peer = MakeDetectorSideMeasurement(sighting, ekf.state(), "we_saw_peer");
+  ASSERT_EQ(ekf.CorrectCovarianceIntersection(peer, 1.0).fused, 1);
+  const Eigen::Matrix2d after_ci_scale = ekf.augmented_covariance().bottomRightCorner<2, 2>();
+  EXPECT_EQ(after_ci_scale, prior_scale);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<AugmentedCovariance>(ekf.augmented_covariance())
+                .eigenvalues()
+                .minCoeff(),
+            0.0);
+}
+
+TEST(PoseEkf, RestoreBringsBackTheWholeAugmentedState) {
+  const DiffDriveGeometry geometry;
+  PoseEkf ekf(Pose2::Zero(), kP0 * 1e-3, kScaleSigma);
+  ekf.Predict(PredictMotion(ekf.state(), {3.0, 3.5}, geometry, MotionNoiseOptions{}));
+  const Pose2 saved_x = ekf.state();
+  const AugmentedCovariance saved_P = ekf.augmented_covariance();
+  ekf.Predict(PredictMotion(ekf.state(), {3.0, 2.0}, geometry, MotionNoiseOptions{}));
+  ekf.Restore(saved_x, saved_P);
+  EXPECT_EQ(ekf.state(), saved_x);
+  EXPECT_EQ(ekf.augmented_covariance(), saved_P);
+}
+
+// A robot drives on terrain whose wheels have a constant scale error drawn from the prior
+// (the default terrain's 1.25 %), heading measured every step, a position fix every 125 steps
+// (the paper's 4 s). Mean NEES of the pose at every 5th step over many trials.
+double MeanNees(bool consider, double white_scale_sigma) {
+  constexpr int kTrials = 200, kSteps = 750;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const DiffDriveGeometry geometry;
+  MotionNoiseOptions noise;
+  noise.slip_sigma = 0.02;
+  noise.scale_sigma = white_scale_sigma;
+  double nees_sum = 0.0;
+  int samples = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double b_left = kScaleSigma * normal(rng), b_right = kScaleSigma * normal(rng);
+    Pose2 truth = Pose2::Zero();
+    PoseEkf ekf(truth, Eigen::Matrix3d::Identity() * 1e-6, consider ? kScaleSigma : 0.0);
+    for (int step = 1; step <= kSteps; ++step) {
+      const WheelOdometry u{0.16, step % 250 < 125 ? 0.16 : 0.18};  // straight, then arcs
+      truth = IntegrateDiffDrive(
+          truth, geometry.wheel_radius_m * u.left_rad * (1 + b_left) * (1 + 0.02 * normal(rng)),
+          geometry.wheel_radius_m * u.right_rad * (1 + b_right) * (1 + 0.02 * normal(rng)),
+          geometry.wheel_base_m);
+      ekf.Predict(PredictMotion(ekf.state(), u, geometry, noise));
+      std::vector<Measurement> batch = {
+          MakeHeadingMeasurement(truth[kTheta] + 0.02 * normal(rng), 0.02)};
+      if (step % 125 == 0) {
+        batch.push_back(MakePositionFix(
+            truth.head<2>() + 0.02 * Eigen::Vector2d(normal(rng), normal(rng)),
+            Eigen::Matrix2d::Identity() * 4e-4, "fix"));
+      }
+      ekf.Correct(batch, 1.0);
+      if (step % 5 == 0) {
+        Eigen::Vector3d e = ekf.state() - truth;
+        e[kTheta] = WrapAngle(e[kTheta]);
+        nees_sum += e.dot(ekf.covariance().ldlt().solve(e));
+        ++samples;
+      }
+    }
+  }
+  return nees_sum / samples;
+}
+
+TEST(PoseEkf, ConsiderStatesKeepNeesHonestUnderAWheelScaleBias) {
+  const double consider = MeanNees(true, 0.0);
+  const double white = MeanNees(false, 0.15);  // the agents' white stand-in, sized to 4 s
+  const double slip_only = MeanNees(false, 0.0);
+  std::printf("mean NEES (3 expected): consider %.2f, white %.2f, slip only %.2f\n", consider,
+              white, slip_only);
+  EXPECT_GT(consider, 2.5);
+  EXPECT_LT(consider, 3.5);
+  EXPECT_GT(slip_only, 10.0);
+  EXPECT_TRUE(white < 2.5 || white > 3.5) << white;
 }
 
 }  // namespace

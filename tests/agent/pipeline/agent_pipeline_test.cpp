@@ -5,8 +5,10 @@
 namespace swarm::agent {
 namespace {
 
-PipelineOptions Options(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive) {
+PipelineOptions Options(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive,
+                        double wheel_scale_sigma = 0.0) {
   PipelineOptions options;
+  options.wheel_scale_sigma = wheel_scale_sigma;
   options.mode = mode;
   options.late_policy = policy;
   options.history_steps = 10;
@@ -37,16 +39,17 @@ PeerGroup SeenAt(int64_t step) {
   return {step, {item}};
 }
 
-AgentPipeline Start(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive) {
-  return AgentPipeline(Options(policy, mode), Pose2(1.9, 0.1, 0.0),
+AgentPipeline Start(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive,
+                    double wheel_scale_sigma = 0.0) {
+  return AgentPipeline(Options(policy, mode, wheel_scale_sigma), Pose2(1.9, 0.1, 0.0),
                        Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
 }
 
 // Runs steps 0..last; `group` arrives with the input of step `arrives_at`.
 AgentPipeline RunSteps(LatePolicy policy, std::optional<PeerGroup> group, int64_t arrives_at,
                   int64_t last, std::vector<LateFate>* fates = nullptr,
-                  AgentMode mode = AgentMode::kGreedyNaive) {
-  AgentPipeline pipeline = Start(policy, mode);
+                  AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0) {
+  AgentPipeline pipeline = Start(policy, mode, wheel_scale_sigma);
   for (int64_t k = 0; k <= last; ++k) {
     StepInput input = Step(k);
     if (group && k == arrives_at) input.peer_groups.push_back(*group);
@@ -68,6 +71,20 @@ TEST(AgentPipeline, ReplayMakesALateMeasurementWorthAnOnTimeOne) {
     EXPECT_EQ(late.totals().replays, 1);
     EXPECT_EQ(late.totals().replayed_steps, 3);  // steps 6, 7, 8 re-applied
     EXPECT_EQ(late.totals().peer_fused, 1);      // counted once, not once per replay
+  }
+}
+
+TEST(AgentPipeline, ReplayIsExactWithWheelScaleConsiderStates) {
+  for (const AgentMode mode : {AgentMode::kGreedyNaive, AgentMode::kGreedyCi}) {
+    const AgentPipeline on_time =
+        RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 15, nullptr, mode, 0.0125);
+    const AgentPipeline late = RunSteps(LatePolicy::kReplay, SeenAt(5), 9, 15, nullptr, mode, 0.0125);
+    EXPECT_LT((late.pose() - on_time.pose()).norm(), 1e-12);
+    EXPECT_LT((late.covariance() - on_time.covariance()).norm(), 1e-15);
+    EXPECT_LT((late.augmented_covariance() - on_time.augmented_covariance()).norm(), 1e-15);
+    const double cross = late.augmented_covariance().topRightCorner<3, 2>().norm();
+    EXPECT_GT(cross, 0.0);
+    EXPECT_EQ(late.totals().replays, 1);
   }
 }
 
