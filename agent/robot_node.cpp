@@ -76,21 +76,15 @@ struct RobotIo {
 }  // namespace
 
 int RunRobotNode(const RobotNodeOptions& options) {
-  const config::ScenarioLoadResult loaded = config::LoadScenario(options.scenario_path);
-  if (!loaded.scenario) {
-    spdlog::error("{}", loaded.error);
+  config::Scenario scenario;
+  config::Robot own_robot;
+  if (const std::string error =
+          LoadAgentScenario(options.scenario_path, options.robot_id, &scenario, &own_robot);
+      !error.empty()) {
+    spdlog::error("{}", error);
     return kExitBadInput;
   }
-  const config::Scenario& scenario = *loaded.scenario;
-  const config::Robot* me = nullptr;
-  for (const config::Robot& robot : scenario.robot()) {
-    if (robot.id() == options.robot_id) me = &robot;
-  }
-  if (me == nullptr) {
-    spdlog::error("{}: no robot with id {} (did you add it to the scenario file?)",
-                  options.scenario_path, options.robot_id);
-    return kExitBadInput;
-  }
+  const config::Robot* const me = &own_robot;
   const int id = options.robot_id;
   const Pose2 start(me->start().x_m(), me->start().y_m(), me->start().theta_rad());
   const PipelineOptions pipeline_options = PipelineOptionsFromScenario(scenario, options.mode);

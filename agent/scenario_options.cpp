@@ -2,7 +2,23 @@
 
 #include <cmath>
 
+#include "common/config/scenario_loader.h"
+
 namespace swarm::agent {
+
+std::string LoadAgentScenario(const std::string& path, int robot_id, config::Scenario* scenario,
+                              config::Robot* robot) {
+  config::ScenarioLoadResult loaded = config::LoadScenario(path);
+  if (!loaded.scenario) return loaded.error;
+  for (const config::Robot& candidate : loaded.scenario->robot()) {
+    if (candidate.id() != robot_id) continue;
+    *robot = candidate;
+    *scenario = std::move(*loaded.scenario);
+    return "";
+  }
+  return path + ": no robot with id " + std::to_string(robot_id) +
+         " (did you add it to the scenario file?)";
+}
 
 PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode) {
   PipelineOptions options;

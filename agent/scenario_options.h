@@ -4,7 +4,14 @@
 #include "agent/pipeline/agent_pipeline.h"
 #include "scenario.pb.h"
 
+#include <string>
+
 namespace swarm::agent {
+
+// Loads the scenario at `path` and finds robot `robot_id` in it. Returns "" or the one-line
+// error to print (a bad-input exit).
+std::string LoadAgentScenario(const std::string& path, int robot_id, config::Scenario* scenario,
+                              config::Robot* robot);
 
 // The agent's part of a scenario, as the pipeline's plain options.
 PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode);
