@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "agent/core/estimation/golden_section.h"
+
 namespace swarm::estimation {
 namespace {
 
@@ -47,32 +49,9 @@ std::optional<CovarianceIntersection> FuseCovarianceIntersection(const Eigen::Ve
   };
   const auto cost = [&](double omega) { return fuse(omega).covariance.trace(); };
 
-  // trace(C(w)) is convex in w, so golden-section search finds the minimum; 60 iterations
-  // shrink the bracket below 1e-12.
-  const double inv_phi = (std::sqrt(5.0) - 1.0) / 2.0;
-  double low = 0.0;
-  double high = 1.0;
-  double x1 = high - inv_phi * (high - low);
-  double x2 = low + inv_phi * (high - low);
-  double f1 = cost(x1);
-  double f2 = cost(x2);
-  for (int i = 0; i < 60; ++i) {
-    if (f1 < f2) {
-      high = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = high - inv_phi * (high - low);
-      f1 = cost(x1);
-    } else {
-      low = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = low + inv_phi * (high - low);
-      f2 = cost(x2);
-    }
-  }
+  // trace(C(w)) is convex in w, so golden-section search finds the minimum.
+  double best = MinimizeUnimodal(cost, 0.0, 1.0, 1e-12);
   // The search never evaluates the ends, where the optimum lies when one estimate dominates.
-  double best = 0.5 * (low + high);
   double best_cost = cost(best);
   for (const double end : {0.0, 1.0}) {
     const double end_cost = cost(end);
