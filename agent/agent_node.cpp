@@ -105,12 +105,8 @@ int RunAgentNode(const AgentNodeOptions& options) {
   const bool lockstep = scenario.timing().pacing() == config::Timing::LOCKSTEP;
   const double stall_timeout_s = scenario.timing().stall_timeout_s();
   const config::PeerSensor& peer_sensor = scenario.sensors().peer_sensor();
-  const Eigen::Matrix2d sensor_covariance =
-      Eigen::Vector2d(peer_sensor.range_sigma_m() * peer_sensor.range_sigma_m(),
-                      peer_sensor.bearing_sigma_rad() * peer_sensor.bearing_sigma_rad())
-          .asDiagonal();
-  std::vector<int> robot_ids;
-  for (const config::Robot& robot : scenario.robot()) robot_ids.push_back(robot.id());
+  const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
+  const std::vector<int> robot_ids = RobotIdsFromScenario(scenario);
   PeerBook peers(options.robot_id, robot_ids, pipeline_options.history_steps + 2);
   comms::VirtualChannel channel(options.robot_id, CommsOptionsFromScenario(scenario));
   std::deque<OwnedSensorFrame> pending_frames;

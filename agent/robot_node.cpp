@@ -102,12 +102,8 @@ int RunRobotNode(const RobotNodeOptions& options) {
   const bool greedy =
       options.mode == AgentMode::kGreedyNaive || options.mode == AgentMode::kGreedyCi;
   const config::PeerSensor& peer_sensor = scenario.sensors().peer_sensor();
-  const Eigen::Matrix2d sensor_covariance =
-      Eigen::Vector2d(peer_sensor.range_sigma_m() * peer_sensor.range_sigma_m(),
-                      peer_sensor.bearing_sigma_rad() * peer_sensor.bearing_sigma_rad())
-          .asDiagonal();
-  std::vector<int> robot_ids;
-  for (const config::Robot& robot : scenario.robot()) robot_ids.push_back(robot.id());
+  const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
+  const std::vector<int> robot_ids = RobotIdsFromScenario(scenario);
   PeerBook peers(id, robot_ids, pipeline_options.history_steps + 2);
   int64_t rejected_peer_samples = 0;
 

@@ -103,6 +103,19 @@ comms::CommsOptions CommsOptionsFromScenario(const config::Scenario& scenario) {
   return options;
 }
 
+Eigen::Matrix2d PeerSensorCovarianceFromScenario(const config::Scenario& scenario) {
+  const config::PeerSensor& sensor = scenario.sensors().peer_sensor();
+  return Eigen::Vector2d(sensor.range_sigma_m() * sensor.range_sigma_m(),
+                         sensor.bearing_sigma_rad() * sensor.bearing_sigma_rad())
+      .asDiagonal();
+}
+
+std::vector<int> RobotIdsFromScenario(const config::Scenario& scenario) {
+  std::vector<int> ids;
+  for (const config::Robot& robot : scenario.robot()) ids.push_back(robot.id());
+  return ids;
+}
+
 Eigen::Matrix3d StartCovarianceFromScenario(const config::Scenario& scenario,
                                             const config::Robot& robot) {
   const double sigma_xy = robot.anchor() == config::Robot::BEACON

@@ -5,6 +5,7 @@
 #include "scenario.pb.h"
 
 #include <string>
+#include <vector>
 
 namespace swarm::agent {
 
@@ -18,6 +19,12 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
 
 // The scenario's comms block as the virtual channel's options.
 comms::CommsOptions CommsOptionsFromScenario(const config::Scenario& scenario);
+
+// R of the peer range-bearing sensor the scenario describes: diag(range^2, bearing^2).
+Eigen::Matrix2d PeerSensorCovarianceFromScenario(const config::Scenario& scenario);
+
+// Every robot id of the scenario, in file order.
+std::vector<int> RobotIdsFromScenario(const config::Scenario& scenario);
 
 // The start covariance the scenario gives `robot` (diagonal; a beacon's is its survey's).
 Eigen::Matrix3d StartCovarianceFromScenario(const config::Scenario& scenario,

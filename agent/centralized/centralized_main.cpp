@@ -59,11 +59,7 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
   estimation::MotionNoiseOptions motion_noise = options.motion_noise;
   if (wheel_scale_sigma > 0.0) motion_noise.scale_sigma = 0.0;
   estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma);
-  const config::PeerSensor& sensor = scenario.sensors().peer_sensor();
-  const Eigen::Matrix2d sensor_covariance =
-      Eigen::Vector2d(sensor.range_sigma_m() * sensor.range_sigma_m(),
-                      sensor.bearing_sigma_rad() * sensor.bearing_sigma_rad())
-          .asDiagonal();
+  const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
 
   dds::Participant participant(dds::kDomainId, dds_config, run_id);
   std::vector<std::unique_ptr<dds::Topic<swarm_msg_SensorFrame>>> frame_topics;
