@@ -95,13 +95,4 @@ LinkCounters VirtualChannel::Totals() const {
   return total;
 }
 
-bool VirtualChannel::faulty() const {
-  const auto any = [](const LinkFaults& f) {
-    return f.loss > 0.0 || f.latency_s > 0.0 || f.jitter_s > 0.0 || f.max_messages_per_s > 0.0;
-  };
-  if (any(options_.faults) || !options_.partitions.empty() || !options_.dropouts.empty()) return true;
-  return std::any_of(options_.overrides.begin(), options_.overrides.end(),
-                     [&](const LinkOverride& o) { return any(o.faults); });
-}
-
 }  // namespace swarm::agent::comms

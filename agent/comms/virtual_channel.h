@@ -42,7 +42,6 @@ class VirtualChannel {
 
   const std::map<int, LinkCounters>& links() const { return links_; }  // by sender
   LinkCounters Totals() const;
-  bool faulty() const;  // anything configured at all
 
  private:
   struct Stream {  // one (sender, kind)
