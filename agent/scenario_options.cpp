@@ -33,13 +33,17 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
                                    : estimation::MotionNoiseOptions::Model::kWheelSlip;
   options.motion_noise.slip_sigma = estimator.slip_sigma();
   options.motion_noise.scale_sigma = estimator.scale_sigma();
-  if (estimator.wheel_scale_model() == config::Estimator::CONSIDER &&
+  if (estimator.wheel_scale_model() != config::Estimator::WHITE &&
       estimator.wheel_scale_sigma() > 0.0) {
-    // The consider states carry the bias; the white stand-in would count it twice.
+    // The wheel-scale states carry the bias; the white stand-in would count it twice.
     options.wheel_scale_sigma = estimator.wheel_scale_sigma();
+    options.wheel_scale_states = estimator.wheel_scale_model() == config::Estimator::ESTIMATE
+                                     ? estimation::WheelScaleStates::kEstimate
+                                     : estimation::WheelScaleStates::kConsider;
     options.motion_noise.scale_sigma = 0.0;
   }
   options.imu_sigma_rad = estimator.imu_sigma_rad();
+  options.ci.one_weight_per_step = estimator.ci_one_weight_per_step();
   options.gate_probability = estimator.gate_probability();
 
   const config::Mapper& mapper = scenario.mapper();

@@ -53,12 +53,17 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
     starts.emplace_back(robot.start().x_m(), robot.start().y_m(), robot.start().theta_rad());
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
   }
-  // The bias is carried by consider states, so the white stand-in for it is dropped from Q:
-  // keeping both would count the terrain's scale twice.
+  // The bias is carried by wheel-scale states (estimated when the agents estimate theirs,
+  // else considered), so the white stand-in for it is dropped from Q: keeping both would
+  // count the terrain's scale twice.
   const double wheel_scale_sigma = scenario.estimator().wheel_scale_sigma();
   estimation::MotionNoiseOptions motion_noise = options.motion_noise;
   if (wheel_scale_sigma > 0.0) motion_noise.scale_sigma = 0.0;
-  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma);
+  const estimation::WheelScaleStates scale_states =
+      scenario.estimator().wheel_scale_model() == config::Estimator::ESTIMATE
+          ? estimation::WheelScaleStates::kEstimate
+          : estimation::WheelScaleStates::kConsider;
+  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, scale_states);
   const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
 
   dds::Participant participant(dds::kDomainId, dds_config, run_id);
@@ -122,7 +127,8 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
                                           frame.right_rad - last_right[static_cast<size_t>(i)]};
         last_left[static_cast<size_t>(i)] = frame.left_rad;
         last_right[static_cast<size_t>(i)] = frame.right_rad;
-        ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise));
+        ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise,
+                                                 ekf.wheel_scale(i)));
         observations.push_back({estimation::JointObservation::Kind::kHeading, i, -1,
                                 Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
                                 Eigen::MatrixXd::Constant(1, 1, options.imu_sigma_rad * options.imu_sigma_rad)});

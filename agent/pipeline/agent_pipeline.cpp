@@ -15,7 +15,7 @@ bool IsGreedy(AgentMode mode) {
 AgentPipeline::AgentPipeline(const PipelineOptions& options, const Pose2& start_pose,
                              const Eigen::Matrix3d& start_covariance)
     : options_(options),
-      ekf_(start_pose, start_covariance, options.wheel_scale_sigma),
+      ekf_(start_pose, start_covariance, options.wheel_scale_sigma, options.wheel_scale_states),
       mapper_(options.grid, options.mapper) {}
 
 void AgentPipeline::Count(const estimation::CorrectionReport& report, bool peer) {
@@ -40,9 +40,10 @@ estimation::CorrectionReport AgentPipeline::FusePeerItems(const std::vector<Peer
   if (options_.mode == AgentMode::kGreedyNaive) {
     return ekf_.Correct(measurements_, options_.gate_probability);
   }
-  // Covariance intersection one peer measurement at a time: each may share information with
-  // us (and with the others) in a way nobody tracks.
-  return ekf_.CorrectPeersCovarianceIntersection(measurements_, options_.gate_probability);
+  // Covariance intersection: each peer measurement may share information with us (and with
+  // the others) in a way nobody tracks.
+  return ekf_.CorrectPeersCovarianceIntersection(measurements_, options_.gate_probability,
+                                                 options_.ci);
 }
 
 void AgentPipeline::FuseEntry(HistoryEntry& entry) {
@@ -66,7 +67,7 @@ estimation::CorrectionReport AgentPipeline::OwnStep(
   estimation::CorrectionReport odometry_report;
   if (std::isfinite(odometry.left_rad) && std::isfinite(odometry.right_rad)) {
     ekf_.Predict(estimation::PredictMotion(ekf_.state(), odometry, options_.geometry,
-                                           options_.motion_noise));
+                                           options_.motion_noise, ekf_.wheel_scale()));
   } else {
     odometry_report.rejected_invalid = 1;  // hold the state rather than poison it
   }
@@ -95,13 +96,14 @@ std::optional<size_t> AgentPipeline::Find(int64_t step) const {
 void AgentPipeline::Replay(size_t from_index) {
   ++totals_.replays;
   HistoryEntry& first = history_[from_index];
-  ekf_.Restore(first.pose, first.covariance);
+  ekf_.Restore(first.pose, first.covariance, first.wheel_scale);
   for (size_t i = from_index; i < history_.size(); ++i) {
     HistoryEntry& entry = history_[i];
     if (i > from_index) {
       OwnStep(entry.odometry, entry.imu_yaw_rad, entry.peer_fix_xy_m, entry.peer_fix_sigma_m);
       entry.pose = ekf_.state();
       entry.covariance = ekf_.augmented_covariance();
+      entry.wheel_scale = ekf_.wheel_scale();
       ++totals_.replayed_steps;
     }
     FuseEntry(entry);
@@ -144,6 +146,7 @@ std::vector<LateFate> AgentPipeline::Process(const StepInput& input) {
     entry.step = input.step;
     entry.pose = ekf_.state();
     entry.covariance = ekf_.augmented_covariance();
+    entry.wheel_scale = ekf_.wheel_scale();
     entry.odometry = input.odometry;
     entry.imu_yaw_rad = input.imu_yaw_rad;
     entry.peer_fix_xy_m = input.peer_fix_xy_m;

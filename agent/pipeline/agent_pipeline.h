@@ -44,11 +44,14 @@ struct PipelineOptions {
   double step_s = 0.032;
   DiffDriveGeometry geometry;
   estimation::MotionNoiseOptions motion_noise;
-  // > 0: the EKF carries Schmidt consider states for the wheels' scale errors with this prior
-  // (1 sigma, fraction of travel), and motion_noise.scale_sigma should be 0. 0: none.
+  // > 0: the EKF carries states for the wheels' scale errors with this prior (1 sigma,
+  // fraction of travel), considered or estimated, and motion_noise.scale_sigma should be 0.
+  // 0: none.
   double wheel_scale_sigma = 0.0;
+  estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider;
   double imu_sigma_rad = 0.02;
   double gate_probability = 0.99;
+  estimation::CiOptions ci;  // how greedy-ci weighs the peer measurements
   mapping::OccupancyGridOptions grid;
   mapping::ScanMapperOptions mapper;
   LatePolicy late_policy = LatePolicy::kReplay;
@@ -88,6 +91,7 @@ class AgentPipeline {
   estimation::AugmentedCovariance augmented_covariance() const {
     return ekf_.augmented_covariance();
   }
+  const Eigen::Vector2d& wheel_scale() const { return ekf_.wheel_scale(); }
   const StepTotals& totals() const { return totals_; }
   const mapping::OccupancyGrid& grid() const { return mapper_.grid(); }
 
@@ -97,7 +101,8 @@ class AgentPipeline {
   struct HistoryEntry {
     int64_t step = 0;
     Pose2 pose;                    // after this step's own corrections, before its peer items
-    estimation::AugmentedCovariance covariance;  // all of it, the consider states' part too
+    estimation::AugmentedCovariance covariance;  // all of it, the wheel-scale states' part too
+    Eigen::Vector2d wheel_scale = Eigen::Vector2d::Zero();  // their estimate, if any
     estimation::WheelOdometry odometry{0.0, 0.0};
     double imu_yaw_rad = 0.0;
     std::optional<Eigen::Vector2d> peer_fix_xy_m;

@@ -8,7 +8,8 @@
 namespace swarm {
 namespace {
 
-constexpr const char* kBase = "--scenario swarm --robots 4 --duration 90 --seed 3 --quiet --no-record";
+// Six robots for 240 s: fewer, or less time, and imu-only (wheel scales estimated) is as good.
+constexpr const char* kBase = "--scenario swarm --duration 240 --seed 3 --quiet --no-record";
 
 double MeanRmse(const testing::SwarmRun& run, const std::string& mode) {
   return testing::MeanOverRobots(run.summary, mode, "rmse_m", /*skip_anchors=*/true);

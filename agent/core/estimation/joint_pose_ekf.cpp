@@ -11,7 +11,8 @@ namespace swarm::estimation {
 
 JointPoseEkf::JointPoseEkf(const std::vector<Pose2>& start_poses,
                            const std::vector<Eigen::Matrix3d>& start_covariances,
-                           double wheel_scale_sigma) {
+                           double wheel_scale_sigma, WheelScaleStates scale_states) {
+  estimate_scale_ = wheel_scale_sigma > 0.0 && scale_states == WheelScaleStates::kEstimate;
   robots_ = static_cast<Eigen::Index>(start_poses.size());
   const Eigen::Index states = (wheel_scale_sigma > 0.0 ? 5 : 3) * robots_;
   x_ = Eigen::VectorXd::Zero(states);
@@ -128,7 +129,7 @@ CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observa
   Eigen::MatrixXd K = S.solve(PHt.transpose()).transpose();
   // Schmidt: the scale errors are considered, not estimated. The Joseph form below is exact
   // for any gain, so P stays the true covariance of this suboptimal one.
-  if (has_scale_errors()) K.bottomRows(2 * robots_).setZero();
+  if (has_scale_errors() && !estimate_scale_) K.bottomRows(2 * robots_).setZero();
   report.nis = nu.dot(S.solve(nu));
   x_ += K * nu;
   for (int i = 0; i < size(); ++i) x_[3 * i + kTheta] = WrapAngle(x_[3 * i + kTheta]);

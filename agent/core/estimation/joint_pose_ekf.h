@@ -34,17 +34,20 @@ struct JointObservation {
 // left and right scale errors b (ground travel = encoder travel * (1 + b), b ~ N(0, sigma^2)).
 // They are not estimated (their gain rows are zero, so the pose estimate uses the same
 // knowledge as the agents), but their cross-covariances with the poses are propagated and
-// updated, so P covers the bias's effect. State layout: 3N poses, then 2N scale errors.
+// updated, so P covers the bias's effect. With WheelScaleStates::kEstimate they are estimated
+// (full gain), as the agents' own filters can. State layout: 3N poses, then 2N scale errors.
 class JointPoseEkf {
  public:
   // One start pose and SPD covariance per robot; `wheel_scale_sigma` >= 0 (0: no consider
   // states, the caller's Q has to stand in for the bias).
   JointPoseEkf(const std::vector<Pose2>& start_poses,
                const std::vector<Eigen::Matrix3d>& start_covariances,
-               double wheel_scale_sigma = 0.0);
+               double wheel_scale_sigma = 0.0,
+               WheelScaleStates scale_states = WheelScaleStates::kConsider);
 
   // Propagates robot `index` alone (its block and its cross-covariances), with the travel
-  // of `prediction` carrying its scale errors.
+  // of `prediction` carrying its scale errors. `prediction` must be computed from pose(index)
+  // with wheel_scale(index) as PredictMotion's `wheel_scale_error`.
   void Predict(int index, const MotionPrediction& prediction);
   // Gates each observation (chi-square at `gate_probability`), stacks the rest, one update.
   CorrectionReport Correct(std::span<const JointObservation> observations,
@@ -53,6 +56,10 @@ class JointPoseEkf {
   int size() const { return static_cast<int>(robots_); }
   Pose2 pose(int index) const { return x_.segment<3>(3 * index); }
   Eigen::Matrix3d covariance(int index) const { return P_.block<3, 3>(3 * index, 3 * index); }
+  // Robot `index`'s estimate of its (b_left, b_right); zero unless they are estimated.
+  Eigen::Vector2d wheel_scale(int index) const {
+    return has_scale_errors() ? x_.segment<2>(scale_at(index)).eval() : Eigen::Vector2d::Zero();
+  }
 
  private:
   // h(x) and H for one observation; false when unusable (bad index, too close, non-finite).
@@ -63,7 +70,8 @@ class JointPoseEkf {
   Eigen::Index scale_at(int index) const { return 3 * robots_ + 2 * index; }
 
   Eigen::Index robots_ = 0;
-  Eigen::VectorXd x_;  // poses, then scale errors (always 0: considered, not estimated)
+  bool estimate_scale_ = false;
+  Eigen::VectorXd x_;  // poses, then scale errors (0 when considered, not estimated)
   Eigen::MatrixXd P_;
 };
 

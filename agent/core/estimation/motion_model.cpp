@@ -24,14 +24,19 @@ double SincDerivative(double u) {
 }  // namespace
 
 MotionPrediction PredictMotion(const Pose2& x, const WheelOdometry& u,
-                               const DiffDriveGeometry& geometry, const MotionNoiseOptions& noise) {
-  const double left_m = geometry.wheel_radius_m * u.left_rad;
-  const double right_m = geometry.wheel_radius_m * u.right_rad;
+                               const DiffDriveGeometry& geometry, const MotionNoiseOptions& noise,
+                               const Eigen::Vector2d& wheel_scale_error) {
+  // The encoders' travel, then the ground travel the filter believes in; without a scale
+  // estimate they are the same numbers.
+  const Eigen::Vector2d encoder_m(geometry.wheel_radius_m * u.left_rad,
+                                  geometry.wheel_radius_m * u.right_rad);
+  const double left_m = encoder_m[0] * (1.0 + wheel_scale_error[0]);
+  const double right_m = encoder_m[1] * (1.0 + wheel_scale_error[1]);
   const double base = geometry.wheel_base_m;
 
   MotionPrediction prediction;
   prediction.mean = IntegrateDiffDrive(x, left_m, right_m, base);
-  prediction.travel_m = Eigen::Vector2d(left_m, right_m);
+  prediction.travel_m = encoder_m;
 
   // d: distance of the centre, a: heading change; both linear in the wheel travels.
   const double d = 0.5 * (left_m + right_m);

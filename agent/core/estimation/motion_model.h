@@ -37,14 +37,16 @@ struct MotionPrediction {
   Eigen::Matrix<double, 3, 2> G;  // d f / d (left_m, right_m): wheel ground travel [m]
   Eigen::Matrix3d Q;              // process noise added this step
   // d f / d (b_left, b_right): the wheels' scale errors, ground travel = travel_m * (1 + b).
-  // G diag(travel_m); what a filter with wheel-scale consider states propagates them with.
+  // G diag(travel_m); what a filter with wheel-scale states propagates them with.
   Eigen::Matrix<double, 3, 2> B = Eigen::Matrix<double, 3, 2>::Zero();
   Eigen::Vector2d travel_m = Eigen::Vector2d::Zero();  // (left, right) travel the encoders read
 };
 
-// Propagates `x` by the wheel increments `u` (travel = wheel_radius_m * rad) along an exact arc.
-// `noise` fields must be finite and non-negative.
+// Propagates `x` by the wheel increments `u` along an exact arc: ground travel = wheel_radius_m *
+// rad * (1 + wheel_scale_error), the last a filter's estimate of the wheels' scale errors (zero
+// when it has none). `noise` fields must be finite and non-negative.
 MotionPrediction PredictMotion(const Pose2& x, const WheelOdometry& u,
-                               const DiffDriveGeometry& geometry, const MotionNoiseOptions& noise);
+                               const DiffDriveGeometry& geometry, const MotionNoiseOptions& noise,
+                               const Eigen::Vector2d& wheel_scale_error = Eigen::Vector2d::Zero());
 
 }  // namespace swarm::estimation

@@ -92,9 +92,11 @@ constexpr double kOmegaTolerance = 1e-4;
 
 }  // namespace
 
-PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma) {
+PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma,
+                 WheelScaleStates scale_states) {
   assert(std::isfinite(wheel_scale_sigma) && wheel_scale_sigma >= 0.0);
   consider_ = wheel_scale_sigma > 0.0;
+  estimate_ = consider_ && scale_states == WheelScaleStates::kEstimate;
   P_scale_ = Eigen::Matrix2d::Identity() * wheel_scale_sigma * wheel_scale_sigma;
   Reset(x0, P0);
 }
@@ -109,9 +111,43 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   P_independent_ = Eigen::Matrix3d::Zero();  // whatever came before may be known to others
 }
 
-void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P) {
+void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P,
+                      const Eigen::Vector2d& wheel_scale) {
   Reset(x, P.topLeftCorner<3, 3>());
   if (consider_) C_ = P.topRightCorner<3, 2>();
+  if (estimate_) {
+    b_ = wheel_scale;
+    P_scale_ = P.bottomRightCorner<2, 2>();
+  }
+}
+
+Eigen::MatrixXd PoseEkf::ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S,
+                                   const Eigen::MatrixXd& H) const {
+  if (!estimate_) return Eigen::MatrixXd::Zero(2, H.rows());
+  return S.solve(H * C_).transpose();
+}
+
+void PoseEkf::ApplyAugmentedGain(const Eigen::MatrixXd& K, const Eigen::MatrixXd& K_b,
+                                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                                 const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
+                                 const Eigen::Matrix<double, 3, 2>& C_prior,
+                                 const Eigen::Matrix2d& P_scale_prior) {
+  x_ += K * nu;
+  x_[kTheta] = Wrapped(x_[kTheta]);
+  b_ += K_b * nu;
+  // Over (pose, b): gain [K; K_b], H [H 0], so I - K H = [I - K H, 0; -K_b H, I].
+  const Eigen::Index m = H.rows();
+  Eigen::MatrixXd gain(5, m);
+  gain << K, K_b;
+  AugmentedCovariance prior;
+  prior << P_prior, C_prior, C_prior.transpose(), P_scale_prior;
+  AugmentedCovariance A = AugmentedCovariance::Identity();
+  A.leftCols<3>() -= gain * H;
+  AugmentedCovariance posterior = A * prior * A.transpose() + gain * R * gain.transpose();
+  posterior = 0.5 * (posterior + posterior.transpose()).eval();
+  P_ = posterior.topLeftCorner<3, 3>();
+  C_ = posterior.topRightCorner<3, 2>();
+  P_scale_ = posterior.bottomRightCorner<2, 2>();
 }
 
 AugmentedCovariance PoseEkf::augmented_covariance() const {
@@ -214,19 +250,21 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   const Eigen::MatrixXd K = S_llt.solve(PHt.transpose()).transpose();
   report.nis = nu.dot(S_llt.solve(nu));
 
-  // (5) State update x = x + K nu, theta wrapped.
-  x_ += K * nu;
-  x_[kTheta] = Wrapped(x_[kTheta]);
-
-  // (6) Joseph form P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive
-  //     definite under rounding and for any gain, unlike (I - K H) P.
+  // (5) State update x = x + K nu, theta wrapped, and the Joseph form
+  //     P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive definite under
+  //     rounding and for any gain, unlike (I - K H) P. With wheel-scale states the same over
+  //     (pose, b), their gain K_b = C^T H^T S^-1 (zero for consider states, which then keep
+  //     P_b and get C = (I - K H) C).
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  //     With consider states the augmented Joseph form leaves P_b alone and gives
-  //     C = (I - K H) C: b has no gain and H no b columns.
-  P_ = Symmetrized(I_KH * P_ * I_KH.transpose() + K * R * K.transpose());
   P_independent_ = Symmetrized(I_KH * P_independent_ * I_KH.transpose() +
                                K * R_independent * K.transpose());
-  if (consider_) C_ = I_KH * C_;
+  if (consider_) {
+    ApplyAugmentedGain(K, ScaleGain(S_llt, H), H, R, nu, P_, C_, P_scale_);
+  } else {
+    x_ += K * nu;
+    x_[kTheta] = Wrapped(x_[kTheta]);
+    P_ = Symmetrized(I_KH * P_ * I_KH.transpose() + K * R * K.transpose());
+  }
 
   report.fused = static_cast<int>(accepted.size());
   return report;
@@ -242,8 +280,16 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measu
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
                                                         double gate_probability,
                                                         bool split_own_covariance) {
+  return SplitCovarianceIntersection(group, gate_probability, split_own_covariance,
+                                     /*one_source=*/true);
+}
+
+CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measurement> group,
+                                                      double gate_probability,
+                                                      bool split_own_covariance,
+                                                      bool one_source) {
   CorrectionReport report;
-  const bool joint = group.size() > 1;
+  const bool joint = group.size() > 1 && one_source;
   const Measurement::SharedSource* source = nullptr;
   struct Accepted {
     Eigen::VectorXd nu;
@@ -297,27 +343,32 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
   }
   if (accepted.empty()) return report;
 
-  // (3) Stack nu, H; the independent noise R_i block diagonal; the shared part R_s with the
-  //     source's cross-correlations J_i P_o J_j^T between members (its diagonal blocks are the
-  //     members' own R_shared).
+  // (3) Stack nu, H; the independent noise R_i block diagonal; the shared part R_s: each
+  //     member's own R_shared on the diagonal, and J_a P_o J_b^T between two members that
+  //     carry the same source (one peer estimate by two routes). Different sources are taken
+  //     as uncorrelated with each other; only their correlation with us is unknown.
   Eigen::VectorXd nu(stacked_dim);
   Eigen::MatrixXd H(stacked_dim, 3);
   Eigen::MatrixXd R_independent = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
   Eigen::MatrixXd R_shared = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
-  Eigen::MatrixXd J_source(stacked_dim, 3);
   Eigen::Index row = 0;
-  for (const Accepted& item : accepted) {
-    const Eigen::Index m = item.nu.size();
-    nu.segment(row, m) = item.nu;
-    H.middleRows(row, m) = item.H;
-    R_independent.block(row, row, m, m) = item.measurement->R - item.R_shared;
-    if (source != nullptr) J_source.middleRows(row, m) = item.measurement->shared_source->jacobian;
+  for (const Accepted& a : accepted) {
+    const Eigen::Index m = a.nu.size();
+    nu.segment(row, m) = a.nu;
+    H.middleRows(row, m) = a.H;
+    R_independent.block(row, row, m, m) = a.measurement->R - a.R_shared;
+    R_shared.block(row, row, m, m) = a.R_shared;
+    const auto& source_a = a.measurement->shared_source;
+    Eigen::Index column = 0;
+    for (const Accepted& b : accepted) {
+      const auto& source_b = b.measurement->shared_source;
+      if (&a != &b && source_a && source_b && SameSource(*source_a, *source_b)) {
+        R_shared.block(row, column, m, b.nu.size()) =
+            source_a->jacobian * source_a->covariance * source_b->jacobian.transpose();
+      }
+      column += b.nu.size();
+    }
     row += m;
-  }
-  if (source != nullptr) {
-    R_shared = J_source * source->covariance * J_source.transpose();
-  } else {
-    R_shared = accepted.front().R_shared;
   }
 
   // (4) Split CI: our P and the shared part are weighed, the independent noise is not:
@@ -363,15 +414,18 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
   const Eigen::MatrixXd K = S_ci.solve(PHt.transpose()).transpose();
   const Eigen::LDLT<Eigen::MatrixXd> S_plain(H * P_ * H.transpose() + R_independent + R_shared);
   report.nis = nu.dot(S_plain.solve(nu));
-  x_ += K * nu;
-  x_[kTheta] = Wrapped(x_[kTheta]);
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  P_ = Symmetrized(I_KH * P_ci * I_KH.transpose() + K * R_ci * K.transpose());
   P_independent_ =
       Symmetrized(I_KH * P_i * I_KH.transpose() + K * R_independent * K.transpose());
-  // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
-  // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
-  if (consider_) C_ = I_KH * C_;
+  if (consider_) {
+    // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
+    // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
+    ApplyAugmentedGain(K, ScaleGain(S_ci, H), H, R_ci, nu, P_ci, C_, P_scale_);
+  } else {
+    x_ += K * nu;
+    x_[kTheta] = Wrapped(x_[kTheta]);
+    P_ = Symmetrized(I_KH * P_ci * I_KH.transpose() + K * R_ci * K.transpose());
+  }
   report.fused = static_cast<int>(accepted.size());
   return report;
 }
@@ -379,7 +433,8 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurem
 CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
     std::span<const Measurement> measurements, double gate_probability,
     const CiOptions& options) {
-  // Group by source in arrival order; a measurement without one is a group of its own.
+  // Otherwise: group by source in arrival order; a measurement without one is a group of its
+  // own.
   struct Group {
     std::vector<Measurement> members;
     double shared_per_row = 0.0;  // mean shared variance per measurement row: the sort key
@@ -413,6 +468,10 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
   std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
     return a.shared_per_row > b.shared_per_row;
   });
+  if (options.one_weight_per_step) {
+    return SplitCovarianceIntersection(measurements, gate_probability,
+                                       options.split_own_covariance, /*one_source=*/false);
+  }
   CorrectionReport total;
   for (const Group& group : groups) {
     const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability,

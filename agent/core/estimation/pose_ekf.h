@@ -1,10 +1,12 @@
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <span>
 
 #include "agent/core/estimation/measurement.h"
 #include "agent/core/estimation/motion_model.h"
+#include "agent/core/estimation/wheel_scale.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::estimation {
@@ -27,10 +29,16 @@ struct CiOptions {
   // Leave independent_covariance() uninflated. Only for a caller that calls MarkShared()
   // whenever its estimate may have reached a peer.
   bool split_own_covariance = false;
+  // One split-CI update, one omega, for all of a step's peer measurements (the greedy step's
+  // stacked correction): our prior is discounted once per step, not once per measurement.
+  // Different peers' estimates are then taken as uncorrelated with each other (each may still
+  // be correlated with ours in any way); two routes of one estimate keep their correlation.
+  // Overrides joint_per_source.
+  bool one_weight_per_step = false;
 };
 
 // The filter's full covariance, (x, y, theta, b_left, b_right): the pose, and the wheel-scale
-// consider states (zero when the filter has none).
+// states (zero when the filter has none).
 using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 
 // Extended Kalman filter on the planar pose (x [m], y [m], theta [rad]).
@@ -42,13 +50,21 @@ using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 // cross-covariance C with the pose is propagated and updated, so P covers the bias and the
 // gains know that the odometry error is correlated over time. Split CI inflates only the pose
 // block: the shared part of a peer measurement is taken as uncorrelated with our wheels.
+//
+// With WheelScaleStates::kEstimate the same two states are estimated instead: they get their
+// gain rows (b += K_b nu, the 5x5 Joseph form) and the odometry is integrated with the
+// estimate; split CI still inflates only the pose block, on the same assumption. The heading
+// observes b_right - b_left while driving and both while turning; fixes and peers the rest.
 class PoseEkf {
  public:
-  // `P0` must be symmetric positive definite, `x0` finite, `wheel_scale_sigma` >= 0.
-  PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma = 0.0);
+  // `P0` must be symmetric positive definite, `x0` finite, `wheel_scale_sigma` >= 0 (0: no
+  // wheel-scale states, whatever `scale_states` says).
+  PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma = 0.0,
+          WheelScaleStates scale_states = WheelScaleStates::kConsider);
 
-  // x = f(x, u), P = F P F^T + Q; with consider states also P += F C B^T + B C^T F^T +
-  // B P_b B^T and C = F C + B P_b. `prediction` must be computed from state().
+  // x = f(x, u), P = F P F^T + Q; with wheel-scale states also P += F C B^T + B C^T F^T +
+  // B P_b B^T and C = F C + B P_b. `prediction` must be computed from state() and, for
+  // estimated states, with wheel_scale() as PredictMotion's `wheel_scale_error`.
   void Predict(const MotionPrediction& prediction);
 
   // The greedy step: fuses every valid, gate-passing measurement in one stacked update,
@@ -74,9 +90,10 @@ class PoseEkf {
                                                  double gate_probability = 0.99,
                                                  bool split_own_covariance = false);
 
-  // A step's peer measurements by split CI, one update per measurement (or per source, see
-  // CiOptions), those with the largest shared uncertainty first, so that the cleanest
-  // evidence (a beacon's) is fused last and not discounted by the updates after it.
+  // A step's peer measurements by split CI, one update per measurement (or per source, or one
+  // for the step, see CiOptions), those with the largest shared uncertainty first, so that
+  // the cleanest evidence (a beacon's) is fused last and not discounted by the updates after
+  // it.
   CorrectionReport CorrectPeersCovarianceIntersection(std::span<const Measurement> measurements,
                                                       double gate_probability = 0.99,
                                                       const CiOptions& options = CiOptions());
@@ -84,7 +101,10 @@ class PoseEkf {
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
   bool considers_wheel_scale() const { return consider_; }
-  // Cross-covariance of the pose with (b_left, b_right); zero without consider states.
+  bool estimates_wheel_scale() const { return consider_ && estimate_; }
+  // The estimate of (b_left, b_right); zero unless they are estimated.
+  const Eigen::Vector2d& wheel_scale() const { return b_; }
+  // Cross-covariance of the pose with (b_left, b_right); zero without wheel-scale states.
   const Eigen::Matrix<double, 3, 2>& pose_scale_covariance() const { return C_; }
   AugmentedCovariance augmented_covariance() const;
 
@@ -96,18 +116,37 @@ class PoseEkf {
   const Eigen::Matrix3d& independent_covariance() const { return P_independent_; }
 
   // Same preconditions as the constructor. Everything is then taken as possibly shared; the
-  // pose is taken as uncorrelated with the consider states, whose prior stays.
+  // pose is taken as uncorrelated with the wheel-scale states, whose estimate and covariance
+  // stay.
   void Reset(const Pose2& x, const Eigen::Matrix3d& P);
-  // Back to a state saved with state() and augmented_covariance() (a replay): exact, the
-  // consider states' part included. Everything is then taken as possibly shared.
-  void Restore(const Pose2& x, const AugmentedCovariance& P);
+  // Back to a state saved with state(), wheel_scale() and augmented_covariance() (a replay):
+  // exact, the wheel-scale states' part included. Everything is then taken as possibly shared.
+  void Restore(const Pose2& x, const AugmentedCovariance& P,
+               const Eigen::Vector2d& wheel_scale = Eigen::Vector2d::Zero());
 
  private:
+  // Split CI over `group`; with `one_source` every member must carry the same shared source.
+  CorrectionReport SplitCovarianceIntersection(std::span<const Measurement> group,
+                                               double gate_probability,
+                                               bool split_own_covariance, bool one_source);
+  // The wheel-scale states' gain C^T H^T S^-1 (2 x m) for an innovation covariance S; zero
+  // unless they are estimated.
+  Eigen::MatrixXd ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S, const Eigen::MatrixXd& H) const;
+  // x += K nu, b += K_b nu and the augmented Joseph form from the prior blocks (P, C, P_b),
+  // which may be CI-inflated. K_b is zero for consider states.
+  void ApplyAugmentedGain(const Eigen::MatrixXd& K, const Eigen::MatrixXd& K_b,
+                          const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                          const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
+                          const Eigen::Matrix<double, 3, 2>& C_prior,
+                          const Eigen::Matrix2d& P_scale_prior);
+
   Pose2 x_;
   Eigen::Matrix3d P_;
-  bool consider_ = false;
+  bool consider_ = false;  // has wheel-scale states (considered or estimated)
+  bool estimate_ = false;  // ... and estimates them
+  Eigen::Vector2d b_ = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> C_ = Eigen::Matrix<double, 3, 2>::Zero();
-  Eigen::Matrix2d P_scale_ = Eigen::Matrix2d::Zero();  // prior of b, never updated
+  Eigen::Matrix2d P_scale_ = Eigen::Matrix2d::Zero();  // covariance of b (the prior if considered)
   Eigen::Matrix3d P_independent_ = Eigen::Matrix3d::Zero();  // P_i <= P
 };
 
