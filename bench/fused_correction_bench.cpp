@@ -1,5 +1,6 @@
 // The greedy correction's cost per step for k = 0, 1, 5, 20 peer measurements (IMU always
-// included), naive (one stacked update) and covariance intersection (one update per peer).
+// included), naive (one stacked update), covariance intersection (one update per peer) and CI
+// with one weight for the step, in the agent's filter with estimated wheel-scale states.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -49,8 +50,24 @@ void BM_CovarianceIntersectionCorrection(benchmark::State& state) {
   }
 }
 
+// What the swarm scenarios run: 5 states (pose and wheel scales), one CI weight per step.
+void BM_OneWeightPerStepCiWithScaleStates(benchmark::State& state) {
+  const Pose2 own(1.0, 2.0, 0.3);
+  const Eigen::Matrix3d P = Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal();
+  const std::vector<Measurement> peers = PeerMeasurements(static_cast<int>(state.range(0)), own);
+  const Measurement imu = MakeHeadingMeasurement(0.3, 0.02);
+  CiOptions options;
+  options.one_weight_per_step = true;
+  for (auto _ : state) {
+    PoseEkf ekf(own, P, 0.0125, WheelScaleStates::kEstimate);
+    ekf.Correct(std::span<const Measurement>(&imu, 1));
+    benchmark::DoNotOptimize(ekf.CorrectPeersCovarianceIntersection(peers, 0.99, options));
+  }
+}
+
 BENCHMARK(BM_NaiveStackedCorrection)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
 BENCHMARK(BM_CovarianceIntersectionCorrection)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
+BENCHMARK(BM_OneWeightPerStepCiWithScaleStates)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
 
 }  // namespace
 }  // namespace swarm::estimation
