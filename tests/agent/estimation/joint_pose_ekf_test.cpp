@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
 #include <random>
+#include <vector>
 
 #include "agent/core/estimation/range_bearing.h"
+#include "common/geometry/angle.h"
 
 namespace swarm::estimation {
 namespace {
@@ -118,6 +122,95 @@ TEST(JointPoseEkf, ConsiderStatesAreNotEstimated) {
   EXPECT_EQ(ekf.Correct(std::span<const JointObservation>(&fix, 1), 1.0).fused, 1);
   EXPECT_NEAR(ekf.pose(0)[kX], prediction.mean[kX] - 0.02, 1e-3);
   EXPECT_EQ(ekf.size(), 1);
+}
+
+// Two robots 2 m apart on terrain with known, different wheel-scale errors, each with its
+// heading every step and a position fix every 125 steps (staggered), and robot 0 ranging
+// robot 1 every 25 steps. Returns the robots' final wheel_scale() and the position RMS.
+struct JointScaleRun {
+  std::vector<Eigen::Vector2d> b;
+  double rms_position_m = 0.0;
+};
+
+const std::vector<Eigen::Vector2d> kTrueScales = {Eigen::Vector2d(-0.015, -0.01),
+                                                  Eigen::Vector2d(0.012, -0.006)};
+
+JointScaleRun DriveTwoOnScaledWheels(WheelScaleStates states) {
+  constexpr int kSteps = 3750;  // 2 min of 32 ms
+  constexpr double kSlip = 0.01;
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const DiffDriveGeometry geometry{};
+  MotionNoiseOptions noise;
+  noise.slip_sigma = kSlip;
+  noise.scale_sigma = 0.0;
+  std::vector<Pose2> truth = {Pose2(0.0, 0.0, 0.0), Pose2(0.0, 2.0, 0.0)};
+  JointPoseEkf ekf(truth, {Eigen::Matrix3d::Identity() * 1e-6, Eigen::Matrix3d::Identity() * 1e-6},
+                   0.0125, states);
+  double squared_error_sum = 0.0;
+  int samples = 0;
+  for (int step = 1; step <= kSteps; ++step) {
+    // Both drive straight, then arc the same way (left, later right): they stay apart.
+    const int phase = step / 125 % 4;
+    const WheelOdometry u = phase == 1   ? WheelOdometry{0.14, 0.18}
+                            : phase == 3 ? WheelOdometry{0.18, 0.14}
+                                         : WheelOdometry{0.16, 0.16};
+    std::vector<JointObservation> observations;
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector2d& b = kTrueScales[static_cast<size_t>(i)];
+      truth[static_cast<size_t>(i)] = IntegrateDiffDrive(
+          truth[static_cast<size_t>(i)],
+          geometry.wheel_radius_m * u.left_rad * (1 + b[0]) * (1 + kSlip * normal(rng)),
+          geometry.wheel_radius_m * u.right_rad * (1 + b[1]) * (1 + kSlip * normal(rng)),
+          geometry.wheel_base_m);
+      ekf.Predict(i, PredictMotion(ekf.pose(i), u, geometry, noise, ekf.wheel_scale(i)));
+      const Pose2& t = truth[static_cast<size_t>(i)];
+      observations.push_back(
+          {JointObservation::Kind::kHeading, i, -1,
+           Eigen::VectorXd::Constant(1, WrapAngle(t[kTheta] + 0.02 * normal(rng))),
+           Eigen::MatrixXd::Constant(1, 1, 4e-4)});
+      if ((step + 60 * i) % 125 == 0) {
+        observations.push_back({JointObservation::Kind::kPositionFix, i, -1,
+                                t.head<2>() + 0.01 * Eigen::Vector2d(normal(rng), normal(rng)),
+                                Eigen::Matrix2d::Identity() * 1e-4});
+      }
+    }
+    if (step % 25 == 0) {
+      Eigen::Vector2d z = LinearizeRangeBearing(truth[0], truth[1]).predicted +
+                          Eigen::Vector2d(0.02 * normal(rng), 0.01 * normal(rng));
+      z[1] = WrapAngle(z[1]);
+      observations.push_back({JointObservation::Kind::kRangeBearing, 0, 1, z,
+                              Eigen::Vector2d(4e-4, 1e-4).asDiagonal()});
+    }
+    EXPECT_EQ(ekf.Correct(observations, 1.0).fused, static_cast<int>(observations.size()));
+    if (step > 1250) {
+      for (int i = 0; i < 2; ++i) {
+        squared_error_sum += (ekf.pose(i) - truth[static_cast<size_t>(i)]).head<2>().squaredNorm();
+        ++samples;
+      }
+    }
+  }
+  JointScaleRun run;
+  for (int i = 0; i < 2; ++i) run.b.push_back(ekf.wheel_scale(i));
+  run.rms_position_m = std::sqrt(squared_error_sum / samples);
+  return run;
+}
+
+TEST(JointPoseEkf, EstimatedWheelScaleStatesLearnEachRobotsTerrain) {
+  const JointScaleRun estimate = DriveTwoOnScaledWheels(WheelScaleStates::kEstimate);
+  const JointScaleRun consider = DriveTwoOnScaledWheels(WheelScaleStates::kConsider);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2d error =
+        estimate.b[static_cast<size_t>(i)] - kTrueScales[static_cast<size_t>(i)];
+    std::printf("robot %d: b (%.5f, %.5f), error (%.5f, %.5f)\n", i,
+                estimate.b[static_cast<size_t>(i)][0], estimate.b[static_cast<size_t>(i)][1],
+                error[0], error[1]);
+    EXPECT_LT(error.cwiseAbs().maxCoeff(), 0.002) << "robot " << i;
+    EXPECT_EQ(consider.b[static_cast<size_t>(i)], Eigen::Vector2d::Zero()) << "robot " << i;
+  }
+  std::printf("position RMS: estimate %.4f m, consider %.4f m\n", estimate.rms_position_m,
+              consider.rms_position_m);
+  EXPECT_LT(estimate.rms_position_m, 0.7 * consider.rms_position_m);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -359,6 +362,231 @@ TEST(PoseEkf, ConsiderStatesKeepNeesHonestUnderAWheelScaleBias) {
   EXPECT_LT(consider, 3.5);
   EXPECT_GT(slip_only, 10.0);
   EXPECT_TRUE(white < 2.5 || white > 3.5) << white;
+}
+
+// --- Estimated wheel-scale states --------------------------------------------------------------
+
+// What a run with wheel-scale states ends with.
+struct ScaleRun {
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();    // wheel_scale() at the end
+  Eigen::Matrix2d P_b = Eigen::Matrix2d::Zero();  // augmented_covariance()'s bottom-right 2x2
+  double rms_position_m = 0.0;                    // position RMS after the first minute
+};
+
+// The terrain's true wheel-scale errors: ground travel = encoder travel * (1 + b).
+const Eigen::Vector2d kTrueScale(-0.015, -0.01);
+constexpr double kSlipSigma = 0.01;  // the random part, per wheel and step
+constexpr int kThreeMinutes = 5625;  // steps of 32 ms
+
+// A robot on terrain with kTrueScale and random slip drives `path(step)` for `steps` steps,
+// its heading measured every step, its position fixed every `fix_every` steps (0: never).
+// Same seed, same truth and readings for every call, whatever `states`.
+template <typename Path>
+ScaleRun DriveOnScaledWheels(WheelScaleStates states, Path path, int steps, int fix_every) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const DiffDriveGeometry geometry;
+  MotionNoiseOptions noise;
+  noise.slip_sigma = kSlipSigma;
+  noise.scale_sigma = 0.0;  // the states carry the bias
+  Pose2 truth = Pose2::Zero();
+  PoseEkf ekf(truth, Eigen::Matrix3d::Identity() * 1e-6, kScaleSigma, states);
+  EXPECT_EQ(ekf.estimates_wheel_scale(), states == WheelScaleStates::kEstimate);
+  double squared_error_sum = 0.0;
+  int samples = 0;
+  for (int step = 1; step <= steps; ++step) {
+    const WheelOdometry u = path(step);
+    truth = IntegrateDiffDrive(
+        truth,
+        geometry.wheel_radius_m * u.left_rad * (1 + kTrueScale[0]) * (1 + kSlipSigma * normal(rng)),
+        geometry.wheel_radius_m * u.right_rad * (1 + kTrueScale[1]) *
+            (1 + kSlipSigma * normal(rng)),
+        geometry.wheel_base_m);
+    ekf.Predict(PredictMotion(ekf.state(), u, geometry, noise, ekf.wheel_scale()));
+    std::vector<Measurement> batch = {
+        MakeHeadingMeasurement(WrapAngle(truth[kTheta] + 0.02 * normal(rng)), 0.02)};
+    if (fix_every > 0 && step % fix_every == 0) {
+      batch.push_back(
+          MakePositionFix(truth.head<2>() + 0.01 * Eigen::Vector2d(normal(rng), normal(rng)),
+                          Eigen::Matrix2d::Identity() * 1e-4, "fix"));
+    }
+    EXPECT_EQ(ekf.Correct(batch, 1.0).fused, static_cast<int>(batch.size()));
+    if (step > 1875) {
+      squared_error_sum += (ekf.state() - truth).head<2>().squaredNorm();
+      ++samples;
+    }
+  }
+  ScaleRun run;
+  run.b = ekf.wheel_scale();
+  run.P_b = ekf.augmented_covariance().bottomRightCorner<2, 2>();
+  run.rms_position_m = std::sqrt(squared_error_sum / std::max(samples, 1));
+  return run;
+}
+
+// Straight, a left arc, straight, a right arc: 4 s each.
+WheelOdometry StraightAndArcs(int step) {
+  switch (step / 125 % 4) {
+    case 1:
+      return {0.14, 0.18};
+    case 3:
+      return {0.18, 0.14};
+    default:
+      return {0.16, 0.16};
+  }
+}
+
+// Straight for 4 s, then a turn on the spot for 2 s (alternately left and right).
+WheelOdometry StraightAndSpins(int step) {
+  const int phase = step % 375;
+  if (phase < 250) return {0.16, 0.16};
+  return step / 375 % 2 == 0 ? WheelOdometry{-0.08, 0.08} : WheelOdometry{0.08, -0.08};
+}
+
+TEST(PoseEkf, EstimatedWheelScaleLearnsTheTerrainFromHeadingAndFixes) {
+  const ScaleRun estimate =
+      DriveOnScaledWheels(WheelScaleStates::kEstimate, StraightAndArcs, kThreeMinutes, 125);
+  const ScaleRun consider =
+      DriveOnScaledWheels(WheelScaleStates::kConsider, StraightAndArcs, kThreeMinutes, 125);
+  const Eigen::Vector2d error = estimate.b - kTrueScale;
+  const Eigen::Vector2d sigma = estimate.P_b.diagonal().cwiseSqrt();
+  std::printf(
+      "estimated b (%.5f, %.5f), error (%.5f, %.5f), sigma (%.5f, %.5f); position RMS "
+      "estimate %.4f m, consider %.4f m\n",
+      estimate.b[0], estimate.b[1], error[0], error[1], sigma[0], sigma[1], estimate.rms_position_m,
+      consider.rms_position_m);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(std::abs(error[i]), 3.0 * sigma[i]) << "wheel " << i;
+    EXPECT_LT(std::abs(error[i]), 0.003) << "wheel " << i;
+    EXPECT_LT(sigma[i], 0.25 * kScaleSigma) << "wheel " << i;  // learnt, not the prior
+  }
+  EXPECT_LT(estimate.rms_position_m, 0.7 * consider.rms_position_m);
+  // Consider states never move and keep their prior, to the bit.
+  EXPECT_EQ(consider.b, Eigen::Vector2d::Zero());
+  EXPECT_EQ(consider.P_b, Eigen::Matrix2d::Identity() * kScaleSigma * kScaleSigma);
+}
+
+TEST(PoseEkf, HeadingAloneLearnsTheWheelScaleDifference) {
+  const ScaleRun run =
+      DriveOnScaledWheels(WheelScaleStates::kEstimate, StraightAndSpins, kThreeMinutes, 0);
+  // d = b_right - b_left drives the heading on straights; the sum, the turns on the spot.
+  const Eigen::Vector2d difference(-1.0, 1.0), sum(1.0, 1.0);
+  const double d_error = difference.dot(run.b - kTrueScale);
+  const double d_sigma = std::sqrt(difference.dot(run.P_b * difference));
+  const double s_error = sum.dot(run.b - kTrueScale);
+  const double s_sigma = std::sqrt(sum.dot(run.P_b * sum));
+  const double prior_sigma = std::sqrt(2.0) * kScaleSigma;  // of either, before the run
+  std::printf(
+      "b_right - b_left %.5f (true %.5f), sigma %.5f; b_left + b_right error %.5f, "
+      "sigma %.5f\n",
+      difference.dot(run.b), difference.dot(kTrueScale), d_sigma, s_error, s_sigma);
+  EXPECT_LT(std::abs(d_error), 3.0 * d_sigma);
+  EXPECT_LT(std::abs(d_error), 0.001);
+  EXPECT_LT(d_sigma, 0.05 * prior_sigma);
+  EXPECT_LT(std::abs(s_error), 3.0 * s_sigma);
+  EXPECT_LT(s_sigma, 0.25 * prior_sigma);
+}
+
+// A filter with estimated wheel-scale states and a cross-covariance with them.
+PoseEkf DrivenEstimatingFilter() {
+  const DiffDriveGeometry geometry;
+  MotionNoiseOptions noise;
+  noise.scale_sigma = 0.0;
+  PoseEkf ekf(Pose2(0.0, 0.0, 0.2), Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal(), kScaleSigma,
+              WheelScaleStates::kEstimate);
+  for (int step = 0; step < 40; ++step) {
+    ekf.Predict(PredictMotion(ekf.state(), {0.16, 0.17}, geometry, noise, ekf.wheel_scale()));
+  }
+  return ekf;
+}
+
+TEST(PoseEkf, OneWeightPerStepWithOnePeerIsThePerMeasurementUpdate) {
+  const PoseEkf prior = DrivenEstimatingFilter();
+  PeerSightingInput sighting;
+  sighting.other_pose = prior.state() + Pose2(2.0, 0.6, -1.0);
+  sighting.range_bearing = LinearizeRangeBearing(prior.state(), sighting.other_pose).predicted +
+                           Eigen::Vector2d(0.05, 0.02);
+  sighting.sensor_covariance = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  sighting.other_covariance = Eigen::Vector3d(0.004, 0.002, 1e-4).asDiagonal();
+  const std::vector<Measurement> one = {
+      MakeDetectorSideMeasurement(sighting, prior.state(), "we_saw_peer")};
+  PoseEkf per_measurement = prior, per_step = prior;
+  ASSERT_EQ(per_measurement.CorrectPeersCovarianceIntersection(one, 1.0).fused, 1);
+  ASSERT_EQ(
+      per_step.CorrectPeersCovarianceIntersection(one, 1.0, {.one_weight_per_step = true}).fused,
+      1);
+  EXPECT_LT((per_step.state() - per_measurement.state()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((per_step.augmented_covariance() - per_measurement.augmented_covariance())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  EXPECT_LT((per_step.wheel_scale() - per_measurement.wheel_scale()).cwiseAbs().maxCoeff(), 1e-12);
+  // The update did reach the scale states, through their cross-covariance with the pose.
+  EXPECT_GT(per_step.wheel_scale().norm(), 1e-6);
+  EXPECT_GT((per_step.state() - prior.state()).norm(), 1e-3);
+}
+
+// Two peers' estimates in one step, each correlated with ours in a way nobody tracks (each
+// fused part of our estimate before), not with each other: our error e = u_a + u_b, split
+// into independent halves, and peer i's error is 1.2 u_i plus its own. One split-CI update
+// for both must cover the real error; the naive stacked update does not.
+TEST(PoseEkf, OneWeightPerStepWithTwoPeersIsConsistent) {
+  const Pose2 us_true(0.0, 0.0, 0.2), a_true(2.0, 0.6, -1.0), b_true(-0.8, 1.7, 0.5);
+  const Eigen::Matrix3d P_us = Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal();
+  const Eigen::Matrix2d R_sensor = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  const Eigen::Matrix3d own = Eigen::Vector3d(1e-3, 1e-3, 1e-5).asDiagonal();
+  const Eigen::Matrix3d P_peer = 1.44 * 0.5 * P_us + own;
+  const Eigen::Matrix3d L_half = (0.5 * P_us).llt().matrixL();
+  const Eigen::Matrix3d L_own = own.llt().matrixL();
+  const Eigen::Matrix2d L_sensor = R_sensor.llt().matrixL();
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto draw = [&](int n) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = normal(rng);
+    return v;
+  };
+  const auto sighting = [&](const Pose2& target, const Pose2& peer_estimate) {
+    PeerSightingInput input{LinearizeRangeBearing(us_true, target).predicted + L_sensor * draw(2),
+                            R_sensor, peer_estimate, P_peer};
+    input.range_bearing[1] = WrapAngle(input.range_bearing[1]);
+    return input;
+  };
+  const auto nees = [](const PoseEkf& ekf, const Pose2& truth) {
+    Eigen::Vector3d e = ekf.state() - truth;
+    e[kTheta] = WrapAngle(e[kTheta]);
+    return e.dot(ekf.covariance().llt().solve(e));
+  };
+  constexpr int kTrials = 2000;
+  double one_weight_sum = 0.0, naive_sum = 0.0, max_trace_ratio = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d u_a = L_half * draw(3), u_b = L_half * draw(3);
+    const Pose2 us = us_true + u_a + u_b;
+    const Pose2 a = a_true + 1.2 * u_a + L_own * draw(3);
+    const Pose2 b = b_true + 1.2 * u_b + L_own * draw(3);
+    const std::vector<Measurement> two = {
+        MakeDetectorSideMeasurement(sighting(a_true, a), us, "we_saw_a"),
+        MakeDetectorSideMeasurement(sighting(b_true, b), us, "we_saw_b")};
+    PoseEkf one_weight(us, P_us), naive(us, P_us);
+    ASSERT_EQ(one_weight.CorrectPeersCovarianceIntersection(two, 1.0, {.one_weight_per_step = true})
+                  .fused,
+              2);
+    ASSERT_EQ(naive.Correct(two, 1.0).fused, 2);
+    // No larger than the prior in what CI minimises, the trace. (Not in every direction: the
+    // heading, small in the trace, can come out wider, as with one weight per measurement.)
+    max_trace_ratio = std::max(max_trace_ratio, one_weight.covariance().trace() / P_us.trace());
+    one_weight_sum += nees(one_weight, us_true);
+    naive_sum += nees(naive, us_true);
+  }
+  // The mean of kTrials 3-dof NEES samples of an honest filter stays below 3 + 2.33 sqrt(6 / N)
+  // (the 99 % quantile of chi-square(3 N) / N) = 3.13.
+  const double bound = 3.0 + 2.33 * std::sqrt(6.0 / kTrials);
+  std::printf(
+      "mean NEES: one weight per step %.3f, naive %.3f (bound %.3f); trace(P) / trace(P_prior) "
+      "at most %.3f\n",
+      one_weight_sum / kTrials, naive_sum / kTrials, bound, max_trace_ratio);
+  EXPECT_LT(max_trace_ratio, 1.0);
+  EXPECT_LT(one_weight_sum / kTrials, bound);
+  EXPECT_GT(naive_sum / kTrials, 3.5);
 }
 
 }  // namespace

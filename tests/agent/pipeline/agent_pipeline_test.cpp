@@ -5,10 +5,12 @@
 namespace swarm::agent {
 namespace {
 
-PipelineOptions Options(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive,
-                        double wheel_scale_sigma = 0.0) {
+PipelineOptions Options(
+    LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0,
+    estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
   PipelineOptions options;
   options.wheel_scale_sigma = wheel_scale_sigma;
+  options.wheel_scale_states = wheel_scale_states;
   options.mode = mode;
   options.late_policy = policy;
   options.history_steps = 10;
@@ -39,17 +41,20 @@ PeerGroup SeenAt(int64_t step) {
   return {step, {item}};
 }
 
-AgentPipeline Start(LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive,
-                    double wheel_scale_sigma = 0.0) {
-  return AgentPipeline(Options(policy, mode, wheel_scale_sigma), Pose2(1.9, 0.1, 0.0),
-                       Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
+AgentPipeline Start(
+    LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0,
+    estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
+  return AgentPipeline(Options(policy, mode, wheel_scale_sigma, wheel_scale_states),
+                       Pose2(1.9, 0.1, 0.0), Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
 }
 
 // Runs steps 0..last; `group` arrives with the input of step `arrives_at`.
-AgentPipeline RunSteps(LatePolicy policy, std::optional<PeerGroup> group, int64_t arrives_at,
-                  int64_t last, std::vector<LateFate>* fates = nullptr,
-                  AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0) {
-  AgentPipeline pipeline = Start(policy, mode, wheel_scale_sigma);
+AgentPipeline RunSteps(
+    LatePolicy policy, std::optional<PeerGroup> group, int64_t arrives_at, int64_t last,
+    std::vector<LateFate>* fates = nullptr, AgentMode mode = AgentMode::kGreedyNaive,
+    double wheel_scale_sigma = 0.0,
+    estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
+  AgentPipeline pipeline = Start(policy, mode, wheel_scale_sigma, wheel_scale_states);
   for (int64_t k = 0; k <= last; ++k) {
     StepInput input = Step(k);
     if (group && k == arrives_at) input.peer_groups.push_back(*group);
@@ -85,6 +90,31 @@ TEST(AgentPipeline, ReplayIsExactWithWheelScaleConsiderStates) {
     const double cross = late.augmented_covariance().topRightCorner<3, 2>().norm();
     EXPECT_GT(cross, 0.0);
     EXPECT_EQ(late.totals().replays, 1);
+  }
+}
+
+TEST(AgentPipeline, ReplayIsExactWithEstimatedWheelScaleStates) {
+  constexpr auto kEstimate = estimation::WheelScaleStates::kEstimate;
+  for (const AgentMode mode : {AgentMode::kGreedyNaive, AgentMode::kGreedyCi}) {
+    const AgentPipeline on_time =
+        RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 15, nullptr, mode, 0.0125, kEstimate);
+    std::vector<LateFate> fates;
+    const AgentPipeline late =
+        RunSteps(LatePolicy::kReplay, SeenAt(5), 9, 15, &fates, mode, 0.0125, kEstimate);
+    ASSERT_EQ(fates.size(), 1u);
+    EXPECT_TRUE(fates[0].fused);
+    EXPECT_LT((late.pose() - on_time.pose()).norm(), 1e-12);
+    EXPECT_LT((late.augmented_covariance() - on_time.augmented_covariance()).norm(), 1e-15);
+    EXPECT_LT((late.wheel_scale() - on_time.wheel_scale()).norm(), 1e-15);
+    // The peer's pull on x reached the scale estimate (through the pose's cross-covariance),
+    // so the replay had something to carry; without the peer it is another estimate.
+    EXPECT_GT(late.wheel_scale().norm(), 0.0);
+    const AgentPipeline without =
+        RunSteps(LatePolicy::kReplay, std::nullopt, 0, 15, nullptr, mode, 0.0125, kEstimate);
+    EXPECT_GT((late.wheel_scale() - without.wheel_scale()).norm(), 1e-9);
+    EXPECT_EQ(late.totals().replays, 1);
+    EXPECT_EQ(late.totals().replayed_steps, 3);
+    EXPECT_EQ(late.totals().peer_fused, 1);
   }
 }
 
