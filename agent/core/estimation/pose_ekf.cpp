@@ -127,20 +127,28 @@ Eigen::MatrixXd PoseEkf::ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S,
   return S.solve(H * C_).transpose();
 }
 
-void PoseEkf::ApplyAugmentedGain(const Eigen::MatrixXd& K, const Eigen::MatrixXd& K_b,
-                                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                                 const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
-                                 const Eigen::Matrix<double, 3, 2>& C_prior,
-                                 const Eigen::Matrix2d& P_scale_prior) {
+void PoseEkf::ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
+                        const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                        const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
+                        const Eigen::Matrix3d& P_independent_prior,
+                        const Eigen::MatrixXd& R_independent) {
+  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
+  P_independent_ = Symmetrized(I_KH * P_independent_prior * I_KH.transpose() +
+                               K * R_independent * K.transpose());
   x_ += K * nu;
   x_[kTheta] = Wrapped(x_[kTheta]);
+  if (!consider_) {
+    P_ = Symmetrized(I_KH * P_prior * I_KH.transpose() + K * R * K.transpose());
+    return;
+  }
+  const Eigen::MatrixXd K_b = ScaleGain(S, H);
   b_ += K_b * nu;
   // Over (pose, b): gain [K; K_b], H [H 0], so I - K H = [I - K H, 0; -K_b H, I].
   const Eigen::Index m = H.rows();
   Eigen::MatrixXd gain(5, m);
   gain << K, K_b;
   AugmentedCovariance prior;
-  prior << P_prior, C_prior, C_prior.transpose(), P_scale_prior;
+  prior << P_prior, C_, C_.transpose(), P_scale_;
   AugmentedCovariance A = AugmentedCovariance::Identity();
   A.leftCols<3>() -= gain * H;
   AugmentedCovariance posterior = A * prior * A.transpose() + gain * R * gain.transpose();
@@ -255,16 +263,7 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   //     rounding and for any gain, unlike (I - K H) P. With wheel-scale states the same over
   //     (pose, b), their gain K_b = C^T H^T S^-1 (zero for consider states, which then keep
   //     P_b and get C = (I - K H) C).
-  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  P_independent_ = Symmetrized(I_KH * P_independent_ * I_KH.transpose() +
-                               K * R_independent * K.transpose());
-  if (consider_) {
-    ApplyAugmentedGain(K, ScaleGain(S_llt, H), H, R, nu, P_, C_, P_scale_);
-  } else {
-    x_ += K * nu;
-    x_[kTheta] = Wrapped(x_[kTheta]);
-    P_ = Symmetrized(I_KH * P_ * I_KH.transpose() + K * R * K.transpose());
-  }
+  ApplyGain(K, S_llt, H, R, nu, P_, P_independent_, R_independent);
 
   report.fused = static_cast<int>(accepted.size());
   return report;
@@ -414,18 +413,9 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
   const Eigen::MatrixXd K = S_ci.solve(PHt.transpose()).transpose();
   const Eigen::LDLT<Eigen::MatrixXd> S_plain(H * P_ * H.transpose() + R_independent + R_shared);
   report.nis = nu.dot(S_plain.solve(nu));
-  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  P_independent_ =
-      Symmetrized(I_KH * P_i * I_KH.transpose() + K * R_independent * K.transpose());
-  if (consider_) {
-    // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
-    // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
-    ApplyAugmentedGain(K, ScaleGain(S_ci, H), H, R_ci, nu, P_ci, C_, P_scale_);
-  } else {
-    x_ += K * nu;
-    x_[kTheta] = Wrapped(x_[kTheta]);
-    P_ = Symmetrized(I_KH * P_ci * I_KH.transpose() + K * R_ci * K.transpose());
-  }
+  // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
+  // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
+  ApplyGain(K, S_ci, H, R_ci, nu, P_ci, P_i, R_independent);
   report.fused = static_cast<int>(accepted.size());
   return report;
 }

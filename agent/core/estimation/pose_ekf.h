@@ -132,13 +132,14 @@ class PoseEkf {
   // The wheel-scale states' gain C^T H^T S^-1 (2 x m) for an innovation covariance S; zero
   // unless they are estimated.
   Eigen::MatrixXd ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S, const Eigen::MatrixXd& H) const;
-  // x += K nu, b += K_b nu and the augmented Joseph form from the prior blocks (P, C, P_b),
-  // which may be CI-inflated. K_b is zero for consider states.
-  void ApplyAugmentedGain(const Eigen::MatrixXd& K, const Eigen::MatrixXd& K_b,
-                          const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                          const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
-                          const Eigen::Matrix<double, 3, 2>& C_prior,
-                          const Eigen::Matrix2d& P_scale_prior);
+  // x += K nu (b += K_b nu when estimated) and the Joseph form from the pose prior `P_prior`
+  // (CI-inflated or not; with wheel-scale states over (pose, b), C and P_b as they are) and R,
+  // for the innovation covariance S the gain came from. P_independent_ likewise, from
+  // `P_independent_prior` and the sensors' own noise `R_independent`.
+  void ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
+                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& R, const Eigen::VectorXd& nu,
+                 const Eigen::Matrix3d& P_prior, const Eigen::Matrix3d& P_independent_prior,
+                 const Eigen::MatrixXd& R_independent);
 
   Pose2 x_;
   Eigen::Matrix3d P_;
