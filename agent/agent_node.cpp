@@ -112,14 +112,9 @@ int RunAgentNode(const AgentNodeOptions& options) {
   std::deque<OwnedSensorFrame> pending_frames;
   auto waiting_since = Clock::time_point::max();
 
-  while (true) {
-    if (StopRequested()) {
-      exit_code = kExitInterrupted;
-      break;
-    }
-    waitset.Wait(std::chrono::milliseconds(pending_frames.empty() ? 100 : 5));
-    // Every peer message passes the virtual channel, which says whether and when we may
-    // use it; the lockstep rule still sees every arrival.
+  // Every peer message passes the virtual channel, which says whether and when we may use it;
+  // the lockstep rule still sees every arrival.
+  const auto take_peer_messages = [&] {
     peer_estimates.TakeEach([&](const swarm_msg_PoseEstimate& peer) {
       if (peer.robot_id == options.robot_id || !peers.known(peer.robot_id)) return;
       if (auto estimate = FromEstimateMsg(peer)) {
@@ -140,9 +135,8 @@ int RunAgentNode(const AgentNodeOptions& options) {
         ++rejected_peer_samples;
       }
     });
-    frames.TakeEach([&](const swarm_msg_SensorFrame& frame) {
-      if (frame.robot_id == options.robot_id) pending_frames.push_back(Own(frame));
-    });
+  };
+  const auto take_statuses = [&] {
     statuses.TakeEach([&](const swarm_msg_ProcessStatus& s) {
       if (s.role == swarm_msg_ROLE_WORLD &&
           (s.state == swarm_msg_STATE_FINISHED || s.state == swarm_msg_STATE_FAILED)) {
@@ -153,6 +147,19 @@ int RunAgentNode(const AgentNodeOptions& options) {
         peers.MarkGone(s.robot_id);
       }
     });
+  };
+
+  while (true) {
+    if (StopRequested()) {
+      exit_code = kExitInterrupted;
+      break;
+    }
+    waitset.Wait(std::chrono::milliseconds(pending_frames.empty() ? 100 : 5));
+    take_peer_messages();
+    frames.TakeEach([&](const swarm_msg_SensorFrame& frame) {
+      if (frame.robot_id == options.robot_id) pending_frames.push_back(Own(frame));
+    });
+    take_statuses();
 
     while (!pending_frames.empty()) {
       const OwnedSensorFrame& frame = pending_frames.front();
@@ -234,6 +241,19 @@ int RunAgentNode(const AgentNodeOptions& options) {
     }
   }
 
+  // Lockstep: the peers' messages of the last step are not fused, but they are counted, so
+  // wait for them as for any step's (bounded alike); otherwise the final counters would depend
+  // on which of them beat our exit.
+  if (greedy && lockstep && exit_code == kExitOk && last_step >= 0) {
+    const auto drain_since = Clock::now();
+    while (!peers.Complete(last_step) &&
+           std::chrono::duration<double>(Clock::now() - drain_since).count() < stall_timeout_s) {
+      waitset.Wait(std::chrono::milliseconds(5));
+      take_peer_messages();
+      take_statuses();
+    }
+  }
+
   // The final map and estimates must reach the monitor before the goodbye does: the monitor
   // takes the goodbye as "nothing more from this agent".
   PublishMap(maps, options.robot_id, last_step, pipeline.grid());
@@ -241,6 +261,7 @@ int RunAgentNode(const AgentNodeOptions& options) {
   maps.WaitForAcks(std::chrono::seconds(5));
   comms_out.WaitForAcks(std::chrono::seconds(2));
   estimates.WaitForAcks(std::chrono::seconds(5));
+  detections_out.WaitForAcks(std::chrono::seconds(5));
   dds::PublishStatus(status, swarm_msg_ROLE_AGENT, options.robot_id,
                      exit_code == kExitOk ? swarm_msg_STATE_FINISHED : swarm_msg_STATE_FAILED,
                      last_step, last_stamp_s);
