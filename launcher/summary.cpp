@@ -31,8 +31,8 @@ double ChiSquareQuantileApprox(double dof, double z) {
 
 // Mean NEES over the non-anchor robots, the 95 % band for it, and the fused/gated totals.
 void AddConsistency(const nlohmann::ordered_json& robots, nlohmann::ordered_json* entry) {
-  double nees_sum = 0.0, effective = 0.0;
-  int counted = 0;
+  double nees_sum = 0.0, position_sum = 0.0, heading_sum = 0.0, effective = 0.0;
+  int counted = 0, parts_counted = 0;
   int64_t fused = 0, gated = 0;
   for (const auto& [id, robot] : robots.items()) {
     fused += robot.value("fused", 0);
@@ -41,10 +41,21 @@ void AddConsistency(const nlohmann::ordered_json& robots, nlohmann::ordered_json
     nees_sum += robot["nees_mean"].get<double>();
     effective += robot.value("nees_effective_samples", 0.0);
     ++counted;
+    if (robot.contains("position_nees_mean") && robot["position_nees_mean"].is_number() &&
+        robot.contains("heading_nees_mean") && robot["heading_nees_mean"].is_number()) {
+      position_sum += robot["position_nees_mean"].get<double>();
+      heading_sum += robot["heading_nees_mean"].get<double>();
+      ++parts_counted;
+    }
   }
   (*entry)["fused"] = fused;
   (*entry)["gated"] = gated;
   (*entry)["nees_mean"] = counted > 0 ? nlohmann::ordered_json(nees_sum / counted) : nullptr;
+  // Which part of the covariance is off: position (2 dof, expected 2), heading (1, expected 1).
+  (*entry)["position_nees_mean"] =
+      parts_counted > 0 ? nlohmann::ordered_json(position_sum / parts_counted) : nullptr;
+  (*entry)["heading_nees_mean"] =
+      parts_counted > 0 ? nlohmann::ordered_json(heading_sum / parts_counted) : nullptr;
   if (effective >= 1.0) {
     // The mean of n independent 3-dof NEES samples is chi-square(3 n) / n.
     constexpr double kZ975 = 1.959963985;

@@ -71,6 +71,15 @@ void ErrorTracker::Join(int robot_id, double time_s, const Pose2& truth,
               ldlt.vectorD().minCoeff() > 0.0)
                  ? error.dot(ldlt.solve(error))
                  : std::numeric_limits<double>::quiet_NaN();
+  const Eigen::LDLT<Eigen::Matrix2d> position_ldlt(estimate.covariance.topLeftCorner<2, 2>());
+  const Eigen::Vector2d position_error = error.head<2>();
+  row.position_nees = (position_ldlt.info() == Eigen::Success && position_ldlt.isPositive() &&
+                       position_ldlt.vectorD().minCoeff() > 0.0)
+                          ? position_error.dot(position_ldlt.solve(position_error))
+                          : std::numeric_limits<double>::quiet_NaN();
+  const double heading_variance = estimate.covariance(kTheta, kTheta);
+  row.heading_nees = heading_variance > 0.0 ? error[kTheta] * error[kTheta] / heading_variance
+                                            : std::numeric_limits<double>::quiet_NaN();
   rows_.push_back(row);
 }
 
@@ -104,6 +113,8 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
   std::map<int, RobotErrorStats> stats;
   std::map<int, double> sum_sq_position, sum_sq_heading, sum_nees;
   std::map<int, int> nees_count;
+  // Position and heading parts, over the same rows as the full NEES.
+  std::map<int, double> sum_position_nees, sum_heading_nees;
   std::map<int, double> last_time;
   std::map<int, std::vector<std::pair<double, double>>> nees_series;  // (time, nees)
   for (const ErrorRow& row : rows_) {
@@ -113,8 +124,11 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
     s.peak_m = std::max(s.peak_m, row.position_error_m);
     sum_sq_position[row.robot_id] += row.position_error_m * row.position_error_m;
     sum_sq_heading[row.robot_id] += row.heading_error_rad * row.heading_error_rad;
-    if (std::isfinite(row.nees)) {
+    if (std::isfinite(row.nees) && std::isfinite(row.position_nees) &&
+        std::isfinite(row.heading_nees)) {
       sum_nees[row.robot_id] += row.nees;
+      sum_position_nees[row.robot_id] += row.position_nees;
+      sum_heading_nees[row.robot_id] += row.heading_nees;
       ++nees_count[row.robot_id];
     }
     auto [it, inserted] = last_time.try_emplace(row.robot_id, row.time_s);
@@ -147,8 +161,10 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
                             : std::numeric_limits<double>::quiet_NaN();
     s.rmse_m = std::sqrt(sum_sq_position[id] / s.samples);
     s.heading_rmse_rad = std::sqrt(sum_sq_heading[id] / s.samples);
-    s.nees_mean = nees_count[id] > 0 ? sum_nees[id] / nees_count[id]
-                                     : std::numeric_limits<double>::quiet_NaN();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    s.nees_mean = nees_count[id] > 0 ? sum_nees[id] / nees_count[id] : nan;
+    s.position_nees_mean = nees_count[id] > 0 ? sum_position_nees[id] / nees_count[id] : nan;
+    s.heading_nees_mean = nees_count[id] > 0 ? sum_heading_nees[id] / nees_count[id] : nan;
     auto& series = nees_series[id];
     std::sort(series.begin(), series.end());
     std::vector<double> values;

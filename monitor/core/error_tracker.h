@@ -20,6 +20,10 @@ struct ErrorRow {
   double heading_error_rad = 0.0;  // wrapped, signed (estimate - truth)
   double covariance_trace = 0.0;
   double nees = 0.0;               // e^T P^-1 e over (x, y, theta); NaN if P is singular
+  // The same for the position block alone (2 dof) and the heading alone (1 dof): which part
+  // of P is honest, too large or too small.
+  double position_nees = 0.0;
+  double heading_nees = 0.0;
 };
 
 struct RobotErrorStats {
@@ -28,6 +32,8 @@ struct RobotErrorStats {
   double final_m = 0.0;
   double heading_rmse_rad = 0.0;
   double nees_mean = 0.0;
+  double position_nees_mean = 0.0;  // expected 2 for an honest P
+  double heading_nees_mean = 0.0;   // expected 1
   // Samples of a 10 Hz log are far from independent: the effective count n / tau, with tau the
   // integrated autocorrelation time of the NEES series, is what a consistency band may use.
   double nees_effective_samples = 0.0;

@@ -1,5 +1,6 @@
 #include "monitor/core/error_tracker.h"
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,6 +36,30 @@ TEST(ErrorTracker, RelativeErrorIgnoresTheSwarmsCommonFrame) {
   EXPECT_GT(stats.at(3).relative_rmse_m, stats.at(1).relative_rmse_m);
   EXPECT_GT(stats.at(3).relative_rmse_m, stats.at(2).relative_rmse_m);
   EXPECT_GT(stats.at(3).relative_rmse_m, 0.1);
+}
+
+TEST(ErrorTracker, NeesSplitsIntoPositionAndHeadingParts) {
+  ErrorTracker tracker(kStep_s, 10.0);
+  const Pose2 truth(1.0, 2.0, 0.5);
+  const Pose2 estimate = truth + Eigen::Vector3d(0.1, 0.0, 0.05);
+  // x and theta correlated: the parts use the marginal blocks, not the conditional ones, so
+  // they do not add up to the full NEES.
+  Eigen::Matrix3d P;
+  P << 0.01, 0.0, 0.003,  //
+      0.0, 0.04, 0.0,     //
+      0.003, 0.0, 0.0025;
+  tracker.AddTruth(1, 0, 0.0, truth);
+  tracker.AddEstimate(1, 0, 0.0, estimate, P, 0, 0, 0);
+  ASSERT_EQ(tracker.rows().size(), 1u);
+  const ErrorRow& row = tracker.rows().front();
+  EXPECT_NEAR(row.position_nees, 0.1 * 0.1 / 0.01, 1e-12);
+  EXPECT_NEAR(row.heading_nees, 0.05 * 0.05 / 0.0025, 1e-12);
+  const Eigen::Vector3d e(0.1, 0.0, 0.05);
+  EXPECT_NEAR(row.nees, e.dot(P.ldlt().solve(e)), 1e-12);
+  EXPECT_GT(row.position_nees + row.heading_nees, row.nees + 0.1);
+  const auto stats = tracker.Stats();
+  EXPECT_NEAR(stats.at(1).position_nees_mean, 1.0, 1e-12);
+  EXPECT_NEAR(stats.at(1).heading_nees_mean, 1.0, 1e-12);
 }
 
 TEST(ErrorTracker, RelativeErrorNeedsTwoRobots) {
