@@ -96,10 +96,7 @@ CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observa
       ++report.rejected_invalid;
       continue;
     }
-    const Eigen::LDLT<Eigen::MatrixXd> S_i(H * P_ * H.transpose() + o.R);
-    const double d2 = nu.dot(S_i.solve(nu));
-    if (S_i.info() != Eigen::Success || !std::isfinite(d2) ||
-        d2 > ChiSquareQuantile(static_cast<int>(nu.size()), gate_probability)) {
+    if (!WithinGate(nu, H * P_ * H.transpose() + o.R, gate_probability)) {
       ++report.gated;
       continue;
     }

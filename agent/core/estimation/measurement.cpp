@@ -1,5 +1,7 @@
 #include "agent/core/estimation/measurement.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -111,6 +113,13 @@ double ChiSquareQuantile(int dof, double probability) {
   const double quantile = ComputeChiSquareQuantile(dof, probability);
   if (cache.size() < 32) cache.push_back({dof, probability, quantile});
   return quantile;
+}
+
+bool WithinGate(const Eigen::VectorXd& nu, const Eigen::MatrixXd& S, double probability) {
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  const double d2 = nu.dot(S_ldlt.solve(nu));
+  return S_ldlt.info() == Eigen::Success && std::isfinite(d2) &&
+         d2 <= ChiSquareQuantile(static_cast<int>(nu.size()), probability);
 }
 
 }  // namespace swarm::estimation

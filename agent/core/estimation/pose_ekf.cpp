@@ -211,16 +211,11 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
 
     // (2) Mahalanobis gate on the measurement alone: d^2 = nu_i^T S_i^-1 nu_i,
     //     S_i = H_i P H_i^T + R_i, against the chi-square quantile of its dimension.
-    if (measurement.gate) {
-      const Eigen::MatrixXd S_i = candidate.H * P_ * candidate.H.transpose() + measurement.R;
-      const Eigen::LDLT<Eigen::MatrixXd> S_i_ldlt(S_i);
-      const double d2 = candidate.nu.dot(S_i_ldlt.solve(candidate.nu));
-      const double threshold =
-          ChiSquareQuantile(static_cast<int>(candidate.nu.size()), gate_probability);
-      if (S_i_ldlt.info() != Eigen::Success || !std::isfinite(d2) || d2 > threshold) {
-        ++report.gated;
-        continue;
-      }
+    if (measurement.gate &&
+        !WithinGate(candidate.nu, candidate.H * P_ * candidate.H.transpose() + measurement.R,
+                    gate_probability)) {
+      ++report.gated;
+      continue;
     }
     stacked_dim += candidate.nu.size();
     accepted.push_back(std::move(candidate));
@@ -326,15 +321,11 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
       continue;
     }
     // (2) Gate on the plain innovation covariance: CI changes the weights, not the evidence.
-    if (measurement.gate) {
-      const Eigen::LDLT<Eigen::MatrixXd> S_i(candidate.H * P_ * candidate.H.transpose() +
-                                             measurement.R);
-      const double d2 = candidate.nu.dot(S_i.solve(candidate.nu));
-      if (S_i.info() != Eigen::Success || !std::isfinite(d2) ||
-          d2 > ChiSquareQuantile(static_cast<int>(m), gate_probability)) {
-        ++report.gated;
-        continue;
-      }
+    if (measurement.gate &&
+        !WithinGate(candidate.nu, candidate.H * P_ * candidate.H.transpose() + measurement.R,
+                    gate_probability)) {
+      ++report.gated;
+      continue;
     }
     if (joint && source == nullptr) source = &*shared;
     stacked_dim += m;
@@ -423,6 +414,10 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
 CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
     std::span<const Measurement> measurements, double gate_probability,
     const CiOptions& options) {
+  if (options.one_weight_per_step) {
+    return SplitCovarianceIntersection(measurements, gate_probability,
+                                       options.split_own_covariance, /*one_source=*/false);
+  }
   // Otherwise: group by source in arrival order; a measurement without one is a group of its
   // own.
   struct Group {
@@ -458,10 +453,6 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
   std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
     return a.shared_per_row > b.shared_per_row;
   });
-  if (options.one_weight_per_step) {
-    return SplitCovarianceIntersection(measurements, gate_probability,
-                                       options.split_own_covariance, /*one_source=*/false);
-  }
   CorrectionReport total;
   for (const Group& group : groups) {
     const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability,
