@@ -14,6 +14,7 @@
 #include "agent/peer_book.h"
 #include "agent/pipeline/agent_pipeline.h"
 #include "agent/scenario_options.h"
+#include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/dds/lifecycle.h"
 #include "common/dds/sample_helpers.h"
@@ -41,7 +42,7 @@ int RunAgentNode(const AgentNodeOptions& options) {
   const config::Robot* const me = &own_robot;
 
   // The paper's one-time initial pose capture: the agent starts where the scenario puts it.
-  const Pose2 start(me->start().x_m(), me->start().y_m(), me->start().theta_rad());
+  const Pose2 start = config::ToPose2(me->start());
   const PipelineOptions pipeline_options = PipelineOptionsFromScenario(scenario, options.mode);
   AgentPipeline pipeline(pipeline_options, start, StartCovarianceFromScenario(scenario, *me));
 

@@ -13,6 +13,7 @@
 #include "agent/peer_book.h"
 #include "agent/pipeline/agent_pipeline.h"
 #include "agent/scenario_options.h"
+#include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/dds/lifecycle.h"
 #include "common/dds/sample_helpers.h"
@@ -86,7 +87,7 @@ int RunRobotNode(const RobotNodeOptions& options) {
   }
   const config::Robot* const me = &own_robot;
   const int id = options.robot_id;
-  const Pose2 start(me->start().x_m(), me->start().y_m(), me->start().theta_rad());
+  const Pose2 start = config::ToPose2(me->start());
   const PipelineOptions pipeline_options = PipelineOptionsFromScenario(scenario, options.mode);
   AgentPipeline pipeline(pipeline_options, start, StartCovarianceFromScenario(scenario, *me));
   DeadReckoningOptions reckoning;

@@ -12,6 +12,7 @@
 
 #include "agent/pipeline/agent_pipeline.h"
 #include "agent/scenario_options.h"
+#include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/process/flags.h"
 #include "world/core/world_sim.h"
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
   }
   swarm::agent::AgentPipeline pipeline(
       swarm::agent::PipelineOptionsFromScenario(*loaded.scenario, *mode),
-      swarm::Pose2(start.start().x_m(), start.start().y_m(), start.start().theta_rad()),
+      swarm::config::ToPose2(start.start()),
       swarm::agent::StartCovarianceFromScenario(*loaded.scenario, start));
 
   std::vector<double> step_us;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numbers>
 
+#include "common/config/pose_conversion.h"
+
 namespace swarm::world {
 
 WorldOptions WorldOptionsFromScenario(const config::Scenario& scenario) {
@@ -39,7 +41,7 @@ std::vector<RobotSpec> RobotSpecsFromScenario(const config::Scenario& scenario) 
   std::vector<RobotSpec> specs;
   for (const config::Robot& robot : scenario.robot()) {
     RobotSpec spec{robot.id(),
-                   Pose2(robot.start().x_m(), robot.start().y_m(), robot.start().theta_rad())};
+                   config::ToPose2(robot.start())};
     spec.stationary = robot.anchor() == config::Robot::BEACON;
     spec.absolute_fix = fix_robots.empty() ||
                         std::find(fix_robots.begin(), fix_robots.end(), robot.id()) != fix_robots.end();

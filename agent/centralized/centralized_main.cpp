@@ -10,6 +10,7 @@
 
 #include "agent/core/estimation/joint_pose_ekf.h"
 #include "agent/scenario_options.h"
+#include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/dds/dds_error.h"
 #include "common/dds/lifecycle.h"
@@ -50,7 +51,7 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
   for (const config::Robot& robot : scenario.robot()) {
     index_of[robot.id()] = static_cast<int>(ids.size());
     ids.push_back(robot.id());
-    starts.emplace_back(robot.start().x_m(), robot.start().y_m(), robot.start().theta_rad());
+    starts.push_back(config::ToPose2(robot.start()));
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
   }
   // The bias is carried by wheel-scale states (estimated when the agents estimate theirs,
