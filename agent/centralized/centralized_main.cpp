@@ -60,11 +60,8 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
   const double wheel_scale_sigma = scenario.estimator().wheel_scale_sigma();
   estimation::MotionNoiseOptions motion_noise = options.motion_noise;
   if (wheel_scale_sigma > 0.0) motion_noise.scale_sigma = 0.0;
-  const estimation::WheelScaleStates scale_states =
-      scenario.estimator().wheel_scale_model() == config::Estimator::ESTIMATE
-          ? estimation::WheelScaleStates::kEstimate
-          : estimation::WheelScaleStates::kConsider;
-  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, scale_states);
+  // The agents' choice (kConsider unless the scenario estimates the scales).
+  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, options.wheel_scale_states);
   const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
 
   dds::Participant participant(dds::kDomainId, dds_config, run_id);

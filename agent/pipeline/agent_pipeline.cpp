@@ -93,6 +93,12 @@ std::optional<size_t> AgentPipeline::Find(int64_t step) const {
   return std::nullopt;
 }
 
+void AgentPipeline::SaveFilterState(HistoryEntry* entry) const {
+  entry->pose = ekf_.state();
+  entry->covariance = ekf_.augmented_covariance();
+  entry->wheel_scale = ekf_.wheel_scale();
+}
+
 void AgentPipeline::Replay(size_t from_index) {
   ++totals_.replays;
   HistoryEntry& first = history_[from_index];
@@ -101,9 +107,7 @@ void AgentPipeline::Replay(size_t from_index) {
     HistoryEntry& entry = history_[i];
     if (i > from_index) {
       OwnStep(entry.odometry, entry.imu_yaw_rad, entry.peer_fix_xy_m, entry.peer_fix_sigma_m);
-      entry.pose = ekf_.state();
-      entry.covariance = ekf_.augmented_covariance();
-      entry.wheel_scale = ekf_.wheel_scale();
+      SaveFilterState(&entry);
       ++totals_.replayed_steps;
     }
     FuseEntry(entry);
@@ -144,9 +148,7 @@ std::vector<LateFate> AgentPipeline::Process(const StepInput& input) {
   if (IsGreedy(options_.mode)) {
     HistoryEntry entry;
     entry.step = input.step;
-    entry.pose = ekf_.state();
-    entry.covariance = ekf_.augmented_covariance();
-    entry.wheel_scale = ekf_.wheel_scale();
+    SaveFilterState(&entry);
     entry.odometry = input.odometry;
     entry.imu_yaw_rad = input.imu_yaw_rad;
     entry.peer_fix_xy_m = input.peer_fix_xy_m;

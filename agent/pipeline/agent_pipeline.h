@@ -120,6 +120,8 @@ class AgentPipeline {
   // Fuses `entry`'s peer items onto the current state; counts only what is new.
   void FuseEntry(HistoryEntry& entry);
   void Replay(size_t from_index);
+  // What a replay restores: the filter's state and whole covariance after this step.
+  void SaveFilterState(HistoryEntry* entry) const;
   std::optional<size_t> Find(int64_t step) const;  // index into history_
   void Count(const estimation::CorrectionReport& report, bool peer);
 

@@ -124,8 +124,8 @@ CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observa
     return report;
   }
   Eigen::MatrixXd K = S.solve(PHt.transpose()).transpose();
-  // Schmidt: the scale errors are considered, not estimated. The Joseph form below is exact
-  // for any gain, so P stays the true covariance of this suboptimal one.
+  // Schmidt (unless estimated): the scale errors are considered, their gain rows zero. The
+  // Joseph form below is exact for any gain, so P stays the true covariance of that one.
   if (has_scale_errors() && !estimate_scale_) K.bottomRows(2 * robots_).setZero();
   report.nis = nu.dot(S.solve(nu));
   x_ += K * nu;

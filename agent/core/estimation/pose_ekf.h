@@ -101,7 +101,7 @@ class PoseEkf {
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
   bool considers_wheel_scale() const { return consider_; }
-  bool estimates_wheel_scale() const { return consider_ && estimate_; }
+  bool estimates_wheel_scale() const { return estimate_; }
   // The estimate of (b_left, b_right); zero unless they are estimated.
   const Eigen::Vector2d& wheel_scale() const { return b_; }
   // Cross-covariance of the pose with (b_left, b_right); zero without wheel-scale states.
