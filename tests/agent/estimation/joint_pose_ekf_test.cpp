@@ -10,6 +10,7 @@
 
 #include "agent/core/estimation/range_bearing.h"
 #include "common/geometry/angle.h"
+#include "tests/agent/estimation/scaled_terrain.h"
 
 namespace swarm::estimation {
 namespace {
@@ -73,11 +74,8 @@ double MeanNeesOverTrials(double consider_sigma, double white_scale_sigma) {
     JointPoseEkf ekf({truth}, {Eigen::Matrix3d::Identity() * 1e-6}, consider_sigma);
     for (int step = 1; step <= kSteps; ++step) {
       const WheelOdometry u{0.16, step % 200 < 100 ? 0.16 : 0.18};  // straight, then arcs
-      const double left_m = geometry.wheel_radius_m * u.left_rad * (1 + b_left) *
-                            (1 + 0.02 * normal(rng));
-      const double right_m = geometry.wheel_radius_m * u.right_rad * (1 + b_right) *
-                             (1 + 0.02 * normal(rng));
-      truth = IntegrateDiffDrive(truth, left_m, right_m, geometry.wheel_base_m);
+      truth = testing::DriveOnScaledTerrain(truth, u, Eigen::Vector2d(b_left, b_right), 0.02,
+                                            geometry, normal, rng);
       ekf.Predict(0, PredictMotion(ekf.pose(0), u, geometry, noise));
       std::vector<JointObservation> observations = {
           {JointObservation::Kind::kHeading, 0, -1,
@@ -158,11 +156,8 @@ JointScaleRun DriveTwoOnScaledWheels(WheelScaleStates states) {
     std::vector<JointObservation> observations;
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector2d& b = kTrueScales[static_cast<size_t>(i)];
-      truth[static_cast<size_t>(i)] = IntegrateDiffDrive(
-          truth[static_cast<size_t>(i)],
-          geometry.wheel_radius_m * u.left_rad * (1 + b[0]) * (1 + kSlip * normal(rng)),
-          geometry.wheel_radius_m * u.right_rad * (1 + b[1]) * (1 + kSlip * normal(rng)),
-          geometry.wheel_base_m);
+      truth[static_cast<size_t>(i)] = testing::DriveOnScaledTerrain(
+          truth[static_cast<size_t>(i)], u, b, kSlip, geometry, normal, rng);
       ekf.Predict(i, PredictMotion(ekf.pose(i), u, geometry, noise, ekf.wheel_scale(i)));
       const Pose2& t = truth[static_cast<size_t>(i)];
       observations.push_back(

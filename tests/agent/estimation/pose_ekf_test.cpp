@@ -14,6 +14,7 @@
 
 #include "agent/core/estimation/range_bearing.h"
 #include "common/geometry/angle.h"
+#include "tests/agent/estimation/scaled_terrain.h"
 
 namespace swarm::estimation {
 namespace {
@@ -328,10 +329,8 @@ double MeanNees(bool consider, double white_scale_sigma) {
     PoseEkf ekf(truth, Eigen::Matrix3d::Identity() * 1e-6, consider ? kScaleSigma : 0.0);
     for (int step = 1; step <= kSteps; ++step) {
       const WheelOdometry u{0.16, step % 250 < 125 ? 0.16 : 0.18};  // straight, then arcs
-      truth = IntegrateDiffDrive(
-          truth, geometry.wheel_radius_m * u.left_rad * (1 + b_left) * (1 + 0.02 * normal(rng)),
-          geometry.wheel_radius_m * u.right_rad * (1 + b_right) * (1 + 0.02 * normal(rng)),
-          geometry.wheel_base_m);
+      truth = testing::DriveOnScaledTerrain(truth, u, Eigen::Vector2d(b_left, b_right), 0.02,
+                                            geometry, normal, rng);
       ekf.Predict(PredictMotion(ekf.state(), u, geometry, noise));
       std::vector<Measurement> batch = {
           MakeHeadingMeasurement(truth[kTheta] + 0.02 * normal(rng), 0.02)};
@@ -396,12 +395,7 @@ ScaleRun DriveOnScaledWheels(WheelScaleStates states, Path path, int steps, int 
   int samples = 0;
   for (int step = 1; step <= steps; ++step) {
     const WheelOdometry u = path(step);
-    truth = IntegrateDiffDrive(
-        truth,
-        geometry.wheel_radius_m * u.left_rad * (1 + kTrueScale[0]) * (1 + kSlipSigma * normal(rng)),
-        geometry.wheel_radius_m * u.right_rad * (1 + kTrueScale[1]) *
-            (1 + kSlipSigma * normal(rng)),
-        geometry.wheel_base_m);
+    truth = testing::DriveOnScaledTerrain(truth, u, kTrueScale, kSlipSigma, geometry, normal, rng);
     ekf.Predict(PredictMotion(ekf.state(), u, geometry, noise, ekf.wheel_scale()));
     std::vector<Measurement> batch = {
         MakeHeadingMeasurement(WrapAngle(truth[kTheta] + 0.02 * normal(rng)), 0.02)};
