@@ -69,21 +69,33 @@ int RunAgentNode(const AgentNodeOptions& options) {
   waitset.AttachReader(detections.handle());
   int64_t rejected_peer_samples = 0;
 
-  // Volatile topics reach only readers already matched: READY waits until our estimates and
-  // detections have every reader they will have (the other agents, the world, the monitor), so
-  // step 0 is heard by all and a lockstep run is the same every time. Bounded: a peer that
-  // never comes is the lockstep stall rule's business.
+  // Volatile topics reach only readers already matched, on both sides: a reader that has not
+  // yet matched a writer drops what it sends and does not get it back later. READY waits until
+  // our estimates and detections have every reader they will have (the other agents, the
+  // world, the monitor) and our own readers have every writer (the world's frames, each peer's
+  // estimates and detections), so step 0 is heard by all and a lockstep run is the same every
+  // time. Bounded: a peer that never comes is the lockstep stall rule's business. Our own
+  // reader and writer of a topic match each other too (one participant), so each count holds
+  // one more than the others.
   {
     const int peer_count = scenario.robot_size() - 1;
     const auto give_up = Clock::now() + std::chrono::duration<double>(scenario.timing().startup_timeout_s());
-    while (!StopRequested() && Clock::now() < give_up &&
-           (estimates.MatchedReaders() < peer_count + 2 ||
-            detections_out.MatchedReaders() < peer_count)) {
+    const int estimate_readers = peer_count + 3;  // the peers, the world, the monitor, us
+    const int peer_writers = peer_count + 1;      // the peers and us
+    const auto all_matched = [&] {
+      return estimates.MatchedReaders() >= estimate_readers &&
+             detections_out.MatchedReaders() >= peer_writers && frames.MatchedWriters() >= 1 &&
+             peer_estimates.MatchedWriters() >= peer_writers &&
+             detections.MatchedWriters() >= peer_writers;
+    };
+    while (!StopRequested() && Clock::now() < give_up && !all_matched()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (estimates.MatchedReaders() < peer_count + 2) {
-      spdlog::warn("agent {}: only {} of {} estimate readers matched at start; going on",
-                   options.robot_id, estimates.MatchedReaders(), peer_count + 2);
+    if (!all_matched()) {
+      spdlog::warn("agent {}: not every peer or the world matched at start (estimate readers {} "
+                   "of {}, frame writers {} of 1, peer estimate writers {} of {}); going on",
+                   options.robot_id, estimates.MatchedReaders(), estimate_readers,
+                   frames.MatchedWriters(), peer_estimates.MatchedWriters(), peer_writers);
     }
   }
 
@@ -247,11 +259,17 @@ int RunAgentNode(const AgentNodeOptions& options) {
   // on which of them beat our exit.
   if (greedy && lockstep && exit_code == kExitOk && last_step >= 0) {
     const auto drain_since = Clock::now();
-    while (!peers.Complete(last_step) &&
-           std::chrono::duration<double>(Clock::now() - drain_since).count() < stall_timeout_s) {
-      waitset.Wait(std::chrono::milliseconds(5));
-      take_peer_messages();
+    while (true) {
+      // Goodbyes first: a peer says goodbye only once its messages have reached us, so taking
+      // them after its goodbye still counts its last ones (the other order could mark it gone
+      // with its last estimate still unread).
       take_statuses();
+      take_peer_messages();
+      if (peers.Complete(last_step) ||
+          std::chrono::duration<double>(Clock::now() - drain_since).count() >= stall_timeout_s) {
+        break;
+      }
+      waitset.Wait(std::chrono::milliseconds(5));
     }
   }
 
