@@ -44,6 +44,7 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
   }
   options.imu_sigma_rad = estimator.imu_sigma_rad();
   options.ci.one_weight_per_step = estimator.ci_one_weight_per_step();
+  options.ci.correlation_bound = estimator.ci_correlation_bound();
   options.gate_probability = estimator.gate_probability();
 
   const config::Mapper& mapper = scenario.mapper();

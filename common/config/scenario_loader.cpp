@@ -158,6 +158,9 @@ std::string Validate(const Scenario& s, const Locator& at) {
   if (!(e.gate_probability() > 0.0 && e.gate_probability() < 1.0)) {
     return at.At(s, "estimator", -1, "gate_probability must be in (0, 1)");
   }
+  if (!(e.ci_correlation_bound() >= 0.0 && e.ci_correlation_bound() <= 1.0)) {
+    return at.At(s, "estimator", -1, "ci_correlation_bound must be in [0, 1]");
+  }
   const Mapper& g = s.mapper();
   if (g.width_cells() < 1 || g.height_cells() < 1 || g.width_cells() > 10000 ||
       g.height_cells() > 10000 || !Positive(g.resolution_m()) || g.hit_increment() < 0 ||

@@ -72,6 +72,22 @@ TEST(BadInput, ImpossibleCommsAreRefusedWithTheirPlace) {
   EXPECT_NE(result.output.find("--late-policy 'later' unknown"), std::string::npos) << result.output;
 }
 
+TEST(BadInput, CorrelationBoundOutsideZeroOneNamesTheField) {
+  const std::string dir = testing::MakeTempDir("swarm-bad-input");
+  for (const std::string value : {"1.5", "nan"}) {
+    const std::string scenario = WriteFile(
+        dir, "bad.pbtxt",
+        "name: \"bad\"\narena_file: \"" SWARM_SCENARIO_DIR "/paper_arena.csv\"\nmode: \"imu\"\n"
+        "robot { id: 1 start { x_m: 0 y_m: 0 } }\n"
+        "estimator { ci_correlation_bound: " + value + " }\n");
+    const auto result = testing::RunCommand(Swarm() + " run --scenario " + scenario, 30);
+    EXPECT_EQ(result.exit_code, 2) << value << ": " << result.output;
+    EXPECT_NE(result.output.find(scenario + ":5:"), std::string::npos) << result.output;
+    EXPECT_NE(result.output.find("ci_correlation_bound must be in [0, 1]"), std::string::npos)
+        << result.output;
+  }
+}
+
 TEST(BadInput, UnknownFlagAndMode) {
   auto result = testing::RunCommand(Swarm() + " run --no-such-flag", 30);
   EXPECT_EQ(result.exit_code, 2) << result.output;

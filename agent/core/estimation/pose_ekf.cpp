@@ -274,13 +274,14 @@ CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measu
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
                                                         double gate_probability,
                                                         bool split_own_covariance) {
-  return SplitCovarianceIntersection(group, gate_probability, split_own_covariance,
+  return SplitCovarianceIntersection(group, gate_probability,
+                                     {.split_own_covariance = split_own_covariance},
                                      /*one_source=*/true);
 }
 
 CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measurement> group,
                                                       double gate_probability,
-                                                      bool split_own_covariance,
+                                                      const CiOptions& options,
                                                       bool one_source) {
   CorrectionReport report;
   const bool joint = group.size() > 1 && one_source;
@@ -363,9 +364,17 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
 
   // (4) Split CI: our P and the shared part are weighed, the independent noise is not:
   //     P(omega) = P / omega, R(omega) = R_i + R_s / (1 - omega); omega minimises
-  //     trace((omega P^-1 + H^T R(omega)^-1 H)^-1).
+  //     trace((omega P^-1 + H^T R(omega)^-1 H)^-1). With a correlation bound rho < 1 the
+  //     factors are 1 + rho (1 - omega) / omega and 1 + rho omega / (1 - omega) (CiOptions).
+  const double rho = options.correlation_bound;
+  if (!(rho >= 0.0 && rho <= 1.0)) {
+    report.rejected_invalid += static_cast<int>(accepted.size());
+    return report;
+  }
+  const auto prior_factor = [rho](double omega) { return 1.0 + rho * (1.0 - omega) / omega; };
+  const auto shared_factor = [rho](double omega) { return 1.0 + rho * omega / (1.0 - omega); };
   const auto inflated_R = [&](double omega) -> Eigen::MatrixXd {
-    return R_independent + R_shared / (1.0 - omega);
+    return R_independent + shared_factor(omega) * R_shared;
   };
   const Eigen::LLT<Eigen::Matrix3d> P_llt(P_);
   if (P_llt.info() != Eigen::Success) {
@@ -375,9 +384,11 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
   // Our own P may split the same way: P_independent_ (built since our estimate last left us)
   // cannot be in any peer's estimate and need not be inflated; P(omega) = P_d / omega + P_i.
   const Eigen::Matrix3d P_i =
-      split_own_covariance ? P_independent_ : Eigen::Matrix3d::Zero().eval();
+      options.split_own_covariance ? P_independent_ : Eigen::Matrix3d::Zero().eval();
   const Eigen::Matrix3d P_d = P_ - P_i;
-  const auto inflated_P = [&](double omega) -> Eigen::Matrix3d { return P_d / omega + P_i; };
+  const auto inflated_P = [&](double omega) -> Eigen::Matrix3d {
+    return prior_factor(omega) * P_d + P_i;
+  };
   const auto fused_trace = [&](double omega) {
     const Eigen::LLT<Eigen::MatrixXd> R_llt(inflated_R(omega));
     if (R_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
@@ -415,8 +426,8 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
     std::span<const Measurement> measurements, double gate_probability,
     const CiOptions& options) {
   if (options.one_weight_per_step) {
-    return SplitCovarianceIntersection(measurements, gate_probability,
-                                       options.split_own_covariance, /*one_source=*/false);
+    return SplitCovarianceIntersection(measurements, gate_probability, options,
+                                       /*one_source=*/false);
   }
   // Otherwise: group by source in arrival order; a measurement without one is a group of its
   // own.
@@ -455,8 +466,8 @@ CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
   });
   CorrectionReport total;
   for (const Group& group : groups) {
-    const CorrectionReport report = CorrectCovarianceIntersection(group.members, gate_probability,
-                                                                  options.split_own_covariance);
+    const CorrectionReport report = SplitCovarianceIntersection(group.members, gate_probability,
+                                                                options, /*one_source=*/true);
     total.fused += report.fused;
     total.gated += report.gated;
     total.rejected_invalid += report.rejected_invalid;

@@ -35,6 +35,14 @@ struct CiOptions {
   // be correlated with ours in any way); two routes of one estimate keep their correlation.
   // Overrides joint_per_source.
   bool one_weight_per_step = false;
+  // rho in [0, 1]: an assumed bound on the correlation between our error and a measurement's
+  // shared part (the spectral norm of P^-1/2 C R_shared^-T/2, C their cross-covariance).
+  // The cross terms of the update's error are then bounded by rho (eps A P A^T + K R_s K^T /
+  // eps), so the prior is inflated by 1 + rho eps and R_shared by 1 + rho / eps, eps > 0 chosen
+  // like omega (eps = (1 - omega) / omega). 1 is split CI itself (P / omega, R_s / (1 - omega)),
+  // consistent whatever the correlation; 0 is the naive update. Below 1 it is only consistent
+  // while the bound holds: an assumption about the swarm, not something the filter knows.
+  double correlation_bound = 1.0;
 };
 
 // The filter's full covariance, (x, y, theta, b_left, b_right): the pose, and the wheel-scale
@@ -125,10 +133,11 @@ class PoseEkf {
                const Eigen::Vector2d& wheel_scale = Eigen::Vector2d::Zero());
 
  private:
-  // Split CI over `group`; with `one_source` every member must carry the same shared source.
+  // Split CI over `group` (options' split_own_covariance and correlation_bound); with
+  // `one_source` every member must carry the same shared source.
   CorrectionReport SplitCovarianceIntersection(std::span<const Measurement> group,
-                                               double gate_probability,
-                                               bool split_own_covariance, bool one_source);
+                                               double gate_probability, const CiOptions& options,
+                                               bool one_source);
   // The wheel-scale states' gain C^T H^T S^-1 (2 x m) for an innovation covariance S; zero
   // unless they are estimated.
   Eigen::MatrixXd ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S, const Eigen::MatrixXd& H) const;

@@ -583,5 +583,92 @@ TEST(PoseEkf, OneWeightPerStepWithTwoPeersIsConsistent) {
   EXPECT_GT(naive_sum / kTrials, 3.5);
 }
 
+// A fix whose shared part is the whole correlated error R_s = 0.01 I, plus sensor noise.
+Measurement CorrelatedFix(const Eigen::Vector2d& xy, double shared_variance) {
+  Measurement m = MakePositionFix(xy, Eigen::Matrix2d::Identity() * (shared_variance + 0.0025),
+                                  "peer");
+  m.R_shared = Eigen::Matrix2d::Identity() * shared_variance;
+  return m;
+}
+
+TEST(PoseEkf, CorrelationBoundZeroIsTheNaiveUpdate) {
+  const PoseEkf prior = DrivenEstimatingFilter();
+  const std::vector<Measurement> one = {
+      CorrelatedFix(prior.state().head<2>() + Eigen::Vector2d(0.04, -0.03), 0.01)};
+  PoseEkf naive = prior, bounded = prior;
+  ASSERT_EQ(naive.Correct(one, 1.0).fused, 1);
+  ASSERT_EQ(bounded.CorrectPeersCovarianceIntersection(one, 1.0, {.correlation_bound = 0.0}).fused,
+            1);
+  EXPECT_LT((bounded.state() - naive.state()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((bounded.augmented_covariance() - naive.augmented_covariance()).cwiseAbs().maxCoeff(),
+            1e-12);
+  EXPECT_LT((bounded.wheel_scale() - naive.wheel_scale()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(PoseEkf, CorrelationBoundOutsideZeroOneIsRejected) {
+  const PoseEkf prior = DrivenEstimatingFilter();
+  const std::vector<Measurement> one = {CorrelatedFix(prior.state().head<2>(), 0.01)};
+  for (const double rho : {-0.1, 1.5, std::nan("")}) {
+    PoseEkf ekf = prior;
+    const CorrectionReport report =
+        ekf.CorrectPeersCovarianceIntersection(one, 1.0, {.correlation_bound = rho});
+    EXPECT_EQ(report.rejected_invalid, 1) << rho;
+    EXPECT_EQ(report.fused, 0) << rho;
+    EXPECT_TRUE(ekf.augmented_covariance().isApprox(prior.augmented_covariance())) << rho;
+  }
+}
+
+// Our error and the fix's shared error correlated with coefficient exactly 0.4 in every
+// direction (e_s = 0.4 L_s L^-1 e + sqrt(1 - 0.16) L_s w). A bound of 0.4 is honest and
+// tighter than CI; bound 0, the naive update, is overconfident.
+TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
+  constexpr double kRho = 0.4, kShared = 0.01;
+  const Pose2 truth(1.0, -2.0, 0.3);
+  const Eigen::Matrix3d P = Eigen::Vector3d(0.01, 0.02, 1e-4).asDiagonal();
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  const double L_s = std::sqrt(kShared), L_i = 0.05;
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto draw = [&](int n) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = normal(rng);
+    return v;
+  };
+  const auto nees = [&](const PoseEkf& ekf) {
+    Eigen::Vector3d e = ekf.state() - truth;
+    e[kTheta] = WrapAngle(e[kTheta]);
+    return e.dot(ekf.covariance().llt().solve(e));
+  };
+  constexpr int kTrials = 4000;
+  double ci_sum = 0.0, bounded_sum = 0.0, naive_sum = 0.0, ci_trace = 0.0, bounded_trace = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d w = draw(3);
+    const Eigen::Vector3d e = L * w;  // w = L^-1 e
+    const Eigen::Vector2d e_shared =
+        L_s * (kRho * w.head<2>() + std::sqrt(1.0 - kRho * kRho) * draw(2));
+    const std::vector<Measurement> fix = {
+        CorrelatedFix(truth.head<2>() + e_shared + L_i * draw(2), kShared)};
+    PoseEkf ci(truth + e, P), bounded(truth + e, P), naive(truth + e, P);
+    ASSERT_EQ(ci.CorrectPeersCovarianceIntersection(fix, 1.0).fused, 1);
+    ASSERT_EQ(bounded.CorrectPeersCovarianceIntersection(fix, 1.0, {.correlation_bound = kRho})
+                  .fused,
+              1);
+    ASSERT_EQ(naive.Correct(fix, 1.0).fused, 1);
+    ci_sum += nees(ci);
+    bounded_sum += nees(bounded);
+    naive_sum += nees(naive);
+    ci_trace += ci.covariance().trace();
+    bounded_trace += bounded.covariance().trace();
+  }
+  // 99 % quantile of chi-square(3 N) / N, the mean NEES of an honest filter.
+  const double upper = 3.0 + 2.33 * std::sqrt(6.0 / kTrials);
+  std::printf("mean NEES: ci %.3f, bound %.1f %.3f, naive %.3f (upper %.3f)\n", ci_sum / kTrials,
+              kRho, bounded_sum / kTrials, naive_sum / kTrials, upper);
+  EXPECT_LT(bounded_sum / kTrials, upper);
+  EXPECT_GT(bounded_sum / kTrials, ci_sum / kTrials);
+  EXPECT_LT(bounded_trace, ci_trace);
+  EXPECT_GT(naive_sum / kTrials, upper);
+}
+
 }  // namespace
 }  // namespace swarm::estimation
