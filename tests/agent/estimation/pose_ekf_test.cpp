@@ -14,6 +14,7 @@
 
 #include "agent/core/estimation/range_bearing.h"
 #include "common/geometry/angle.h"
+#include "tests/agent/estimation/monte_carlo.h"
 #include "tests/agent/estimation/scaled_terrain.h"
 
 namespace swarm::estimation {
@@ -532,23 +533,12 @@ TEST(PoseEkf, OneWeightPerStepWithTwoPeersIsConsistent) {
   const Eigen::Matrix3d L_half = (0.5 * P_us).llt().matrixL();
   const Eigen::Matrix3d L_own = own.llt().matrixL();
   const Eigen::Matrix2d L_sensor = R_sensor.llt().matrixL();
-  std::mt19937_64 rng(29);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto draw = [&](int n) {
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v[i] = normal(rng);
-    return v;
-  };
+  testing::NormalDraws draw(29);
   const auto sighting = [&](const Pose2& target, const Pose2& peer_estimate) {
     PeerSightingInput input{LinearizeRangeBearing(us_true, target).predicted + L_sensor * draw(2),
                             R_sensor, peer_estimate, P_peer};
     input.range_bearing[1] = WrapAngle(input.range_bearing[1]);
     return input;
-  };
-  const auto nees = [](const PoseEkf& ekf, const Pose2& truth) {
-    Eigen::Vector3d e = ekf.state() - truth;
-    e[kTheta] = WrapAngle(e[kTheta]);
-    return e.dot(ekf.covariance().llt().solve(e));
   };
   constexpr int kTrials = 2000;
   double one_weight_sum = 0.0, naive_sum = 0.0, max_trace_ratio = 0.0;
@@ -568,8 +558,8 @@ TEST(PoseEkf, OneWeightPerStepWithTwoPeersIsConsistent) {
     // No larger than the prior in what CI minimises, the trace. (Not in every direction: the
     // heading, small in the trace, can come out wider, as with one weight per measurement.)
     max_trace_ratio = std::max(max_trace_ratio, one_weight.covariance().trace() / P_us.trace());
-    one_weight_sum += nees(one_weight, us_true);
-    naive_sum += nees(naive, us_true);
+    one_weight_sum += testing::PoseNees(one_weight, us_true);
+    naive_sum += testing::PoseNees(naive, us_true);
   }
   // The mean of kTrials 3-dof NEES samples of an honest filter stays below 3 + 2.33 sqrt(6 / N)
   // (the 99 % quantile of chi-square(3 N) / N) = 3.13.
@@ -627,18 +617,7 @@ TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
   const Eigen::Matrix3d P = Eigen::Vector3d(0.01, 0.02, 1e-4).asDiagonal();
   const Eigen::Matrix3d L = P.llt().matrixL();
   const double L_s = std::sqrt(kShared), L_i = 0.05;
-  std::mt19937_64 rng(41);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto draw = [&](int n) {
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v[i] = normal(rng);
-    return v;
-  };
-  const auto nees = [&](const PoseEkf& ekf) {
-    Eigen::Vector3d e = ekf.state() - truth;
-    e[kTheta] = WrapAngle(e[kTheta]);
-    return e.dot(ekf.covariance().llt().solve(e));
-  };
+  testing::NormalDraws draw(41);
   constexpr int kTrials = 4000;
   double ci_sum = 0.0, bounded_sum = 0.0, naive_sum = 0.0, ci_trace = 0.0, bounded_trace = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
@@ -654,9 +633,9 @@ TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
                   .fused,
               1);
     ASSERT_EQ(naive.Correct(fix, 1.0).fused, 1);
-    ci_sum += nees(ci);
-    bounded_sum += nees(bounded);
-    naive_sum += nees(naive);
+    ci_sum += testing::PoseNees(ci, truth);
+    bounded_sum += testing::PoseNees(bounded, truth);
+    naive_sum += testing::PoseNees(naive, truth);
     ci_trace += ci.covariance().trace();
     bounded_trace += bounded.covariance().trace();
   }

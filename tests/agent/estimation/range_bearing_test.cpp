@@ -8,6 +8,7 @@
 
 #include "agent/core/estimation/pose_ekf.h"
 #include "common/geometry/angle.h"
+#include "tests/agent/estimation/monte_carlo.h"
 
 namespace swarm::estimation {
 namespace {
@@ -156,18 +157,7 @@ TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
   const Eigen::Matrix3d L_us = P_us.llt().matrixL();
   const Eigen::Matrix3d L_ind = independent.llt().matrixL();
   const Eigen::Matrix2d L_sensor = R_sensor.llt().matrixL();
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto draw = [&](int n) {
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v[i] = normal(rng);
-    return v;
-  };
-  const auto nees = [](const PoseEkf& ekf, const Pose2& truth) {
-    Eigen::Vector3d e = ekf.state() - truth;
-    e[kTheta] = WrapAngle(e[kTheta]);
-    return e.dot(ekf.covariance().llt().solve(e));
-  };
+  testing::NormalDraws draw(11);
   constexpr int kTrials = 2000;
   double ci_sum = 0.0, naive_sum = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
@@ -185,8 +175,8 @@ TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
         ci.CorrectPeersCovarianceIntersection(both, 1.0, {.joint_per_source = true});
     ASSERT_EQ(report.fused, 2);
     naive.Correct(both, 1.0);
-    ci_sum += nees(ci, us_true);
-    naive_sum += nees(naive, us_true);
+    ci_sum += testing::PoseNees(ci, us_true);
+    naive_sum += testing::PoseNees(naive, us_true);
   }
   // Mean of 2000 3-dof NEES samples: about 3 +- 0.1 when honest, less when conservative.
   EXPECT_LT(ci_sum / kTrials, 3.2);
