@@ -382,7 +382,7 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
     return report;
   }
   // Our own P may split the same way: P_independent_ (built since our estimate last left us)
-  // cannot be in any peer's estimate and need not be inflated; P(omega) = P_d / omega + P_i.
+  // cannot be in any peer's estimate and need not be inflated; P(omega) = prior_factor P_d + P_i.
   const Eigen::Matrix3d P_i =
       options.split_own_covariance ? P_independent_ : Eigen::Matrix3d::Zero().eval();
   const Eigen::Matrix3d P_d = P_ - P_i;
