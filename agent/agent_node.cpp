@@ -71,9 +71,10 @@ int RunAgentNode(const AgentNodeOptions& options) {
 
   // Volatile topics reach only readers already matched, on both sides: a reader that has not
   // yet matched a writer drops what it sends and does not get it back later. READY waits until
-  // our estimates and detections have every reader they will have (the other agents, the
-  // world, the monitor) and our own readers have every writer (the world's frames, each peer's
-  // estimates and detections), so step 0 is heard by all and a lockstep run is the same every
+  // our estimates have every reader they will have (the other agents, the world, the monitor),
+  // our detections every peer's (the monitor's recording reader is not waited for: a missed
+  // step-0 detection only changes the drawing) and our own readers have every writer (the
+  // world's frames, each peer's estimates and detections), so step 0 is heard by all and a lockstep run is the same every
   // time. Bounded: a peer that never comes is the lockstep stall rule's business. Our own
   // reader and writer of a topic match each other too (one participant), so each count holds
   // one more than the others.

@@ -1,6 +1,7 @@
 // The greedy correction's cost per step for k = 0, 1, 5, 20 peer measurements (IMU always
-// included), naive (one stacked update), covariance intersection (one update per peer) and CI
-// with one weight for the step, in the agent's filter with estimated wheel-scale states.
+// included): naive (one stacked update) and covariance intersection (one update per peer) in
+// the pose-only filter; CI per measurement and with one weight for the step in the agent's
+// filter with estimated wheel-scale states.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -50,14 +51,14 @@ void BM_CovarianceIntersectionCorrection(benchmark::State& state) {
   }
 }
 
-// What the swarm scenarios run: 5 states (pose and wheel scales), one CI weight per step.
-void BM_OneWeightPerStepCiWithScaleStates(benchmark::State& state) {
+// The agent's filter with estimated wheel-scale states (5 states, what the swarm scenarios
+// run), CI as the scenario chooses: one update per peer measurement (the default) or one
+// weight for the step (ci_one_weight_per_step).
+void BM_CiWithScaleStates(benchmark::State& state, const CiOptions options) {
   const Pose2 own(1.0, 2.0, 0.3);
   const Eigen::Matrix3d P = Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal();
   const std::vector<Measurement> peers = PeerMeasurements(static_cast<int>(state.range(0)), own);
   const Measurement imu = MakeHeadingMeasurement(0.3, 0.02);
-  CiOptions options;
-  options.one_weight_per_step = true;
   for (auto _ : state) {
     PoseEkf ekf(own, P, 0.0125, WheelScaleStates::kEstimate);
     ekf.Correct(std::span<const Measurement>(&imu, 1));
@@ -67,7 +68,11 @@ void BM_OneWeightPerStepCiWithScaleStates(benchmark::State& state) {
 
 BENCHMARK(BM_NaiveStackedCorrection)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
 BENCHMARK(BM_CovarianceIntersectionCorrection)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
-BENCHMARK(BM_OneWeightPerStepCiWithScaleStates)->Arg(0)->Arg(1)->Arg(5)->Arg(20);
+BENCHMARK_CAPTURE(BM_CiWithScaleStates, per_measurement, CiOptions{})
+    ->Arg(0)->Arg(1)->Arg(5)->Arg(20);
+BENCHMARK_CAPTURE(BM_CiWithScaleStates, one_weight_per_step,
+                  CiOptions{.one_weight_per_step = true})
+    ->Arg(0)->Arg(1)->Arg(5)->Arg(20);
 
 }  // namespace
 }  // namespace swarm::estimation

@@ -54,7 +54,9 @@ int Run(int argc, char** argv) {
   bool realtime = false, quiet = false, verbose = false;
   swarm::FlagSet flags("swarm run", "Runs a scenario's modes and prints the comparison table.");
   flags.Add("--scenario", &scenario_name, "shipped scenario name or a scenario file");
-  flags.Add("--mode", &mode, "one mode (odometry, imu, greedy) or all (the scenario's list)");
+  flags.Add("--mode", &mode,
+            "one mode (odometry, imu, greedy, greedy-naive, greedy-ci, centralized) or all (the "
+            "scenario's list)");
   flags.Add("--robots", &robots, "number of robots (extra ones get free start poses); 0: as in the scenario");
   flags.Add("--duration", &duration_s, "simulated seconds; 0: as in the scenario");
   flags.Add("--seed", &seed, "experiment seed; 0: as in the scenario");
