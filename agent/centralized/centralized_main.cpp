@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -116,17 +117,21 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
       std::vector<estimation::JointObservation> observations;
       for (const auto& [id, frame] : step_frames) {
         const int i = index_of.at(id);
-        if (!encoders_seen[static_cast<size_t>(i)]) {
-          encoders_seen[static_cast<size_t>(i)] = true;
+        if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
+          ++rejected;  // hold robot i where it was rather than poison the joint state
+        } else {
+          if (!encoders_seen[static_cast<size_t>(i)]) {
+            encoders_seen[static_cast<size_t>(i)] = true;
+            last_left[static_cast<size_t>(i)] = frame.left_rad;
+            last_right[static_cast<size_t>(i)] = frame.right_rad;
+          }
+          const estimation::WheelOdometry u{frame.left_rad - last_left[static_cast<size_t>(i)],
+                                            frame.right_rad - last_right[static_cast<size_t>(i)]};
           last_left[static_cast<size_t>(i)] = frame.left_rad;
           last_right[static_cast<size_t>(i)] = frame.right_rad;
+          ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise,
+                                                   ekf.wheel_scale(i)));
         }
-        const estimation::WheelOdometry u{frame.left_rad - last_left[static_cast<size_t>(i)],
-                                          frame.right_rad - last_right[static_cast<size_t>(i)]};
-        last_left[static_cast<size_t>(i)] = frame.left_rad;
-        last_right[static_cast<size_t>(i)] = frame.right_rad;
-        ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise,
-                                                 ekf.wheel_scale(i)));
         observations.push_back({estimation::JointObservation::Kind::kHeading, i, -1,
                                 Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
                                 Eigen::MatrixXd::Constant(1, 1, options.imu_sigma_rad * options.imu_sigma_rad)});

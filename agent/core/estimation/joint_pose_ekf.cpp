@@ -53,7 +53,10 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
 bool JointPoseEkf::Linearize(const JointObservation& o, Eigen::VectorXd* innovation,
                              Eigen::MatrixXd* jacobian) const {
   const int n = size();
-  if (o.robot < 0 || o.robot >= n || !o.z.allFinite() || !o.R.allFinite()) return false;
+  if (o.robot < 0 || o.robot >= n || !o.z.allFinite() || o.R.rows() != o.z.size() ||
+      !IsValidCovariance(o.R)) {
+    return false;
+  }
   *jacobian = Eigen::MatrixXd::Zero(o.z.size(), x_.size());
   const Pose2 me = pose(o.robot);
   switch (o.kind) {

@@ -115,6 +115,18 @@ double ChiSquareQuantile(int dof, double probability) {
   return quantile;
 }
 
+bool IsValidCovariance(const Eigen::MatrixXd& covariance) {
+  if (covariance.rows() == 0 || covariance.rows() != covariance.cols()) return false;
+  if (!covariance.allFinite()) return false;
+  const double scale = covariance.cwiseAbs().maxCoeff();
+  const double asymmetry = (covariance - covariance.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > kCovarianceSymmetryTolerance * scale) {
+    return false;
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(covariance);
+  return llt.info() == Eigen::Success;
+}
+
 bool WithinGate(const Eigen::VectorXd& nu, const Eigen::MatrixXd& S, double probability) {
   const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
   const double d2 = nu.dot(S_ldlt.solve(nu));

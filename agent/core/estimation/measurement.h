@@ -55,6 +55,13 @@ Measurement MakePoseFix(const Pose2& pose, const Eigen::Matrix3d& covariance, st
 // `probability`. Returns +inf for `probability` >= 1 (gate open) and 0 for `probability` <= 0.
 double ChiSquareQuantile(int dof, double probability);
 
+// Relative asymmetry tolerated in a covariance: those from the wire are rounded.
+inline constexpr double kCovarianceSymmetryTolerance = 1e-9;
+
+// A usable measurement covariance: square, non-empty, finite, symmetric to
+// kCovarianceSymmetryTolerance and positive definite.
+bool IsValidCovariance(const Eigen::MatrixXd& covariance);
+
 // The chi-square gate of one measurement: its innovation `nu` passes when nu^T S^-1 nu, with S
 // its innovation covariance (H P H^T + R), is within the `probability` quantile for nu's
 // dimension. Fails too when S cannot be factored or the distance is not finite.

@@ -16,20 +16,6 @@
 namespace swarm::estimation {
 namespace {
 
-// Relative asymmetry tolerated in R: covariances arriving over the wire are rounded.
-constexpr double kSymmetryTolerance = 1e-9;
-
-bool IsValidCovariance(const Eigen::MatrixXd& covariance) {
-  if (covariance.rows() == 0 || covariance.rows() != covariance.cols()) return false;
-  if (!covariance.allFinite()) return false;
-  const double scale = covariance.cwiseAbs().maxCoeff();
-  if ((covariance - covariance.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
-    return false;
-  }
-  Eigen::LLT<Eigen::MatrixXd> llt(covariance);
-  return llt.info() == Eigen::Success;
-}
-
 // Linearises `measurement` at `x` and forms the wrapped innovation; false when anything about
 // it is unusable, so that one bad reading cannot reach the state.
 bool Linearize(const Measurement& measurement, const Pose2& x, Eigen::VectorXd* innovation,
@@ -73,7 +59,8 @@ bool SameSource(const Measurement::SharedSource& a, const Measurement::SharedSou
 bool IsSplitOf(const Eigen::MatrixXd& shared, const Eigen::MatrixXd& total) {
   if (!shared.allFinite()) return false;
   const double scale = std::max(total.cwiseAbs().maxCoeff(), 1e-300);
-  if ((shared - shared.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
+  const double asymmetry = (shared - shared.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > kCovarianceSymmetryTolerance * scale) {
     return false;
   }
   const double tolerance = -1e-9 * scale;
@@ -95,8 +82,8 @@ constexpr double kOmegaTolerance = 1e-4;
 PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma,
                  WheelScaleStates scale_states) {
   assert(std::isfinite(wheel_scale_sigma) && wheel_scale_sigma >= 0.0);
-  consider_ = wheel_scale_sigma > 0.0;
-  estimate_ = consider_ && scale_states == WheelScaleStates::kEstimate;
+  has_scale_states_ = wheel_scale_sigma > 0.0;
+  estimate_ = has_scale_states_ && scale_states == WheelScaleStates::kEstimate;
   P_scale_ = Eigen::Matrix2d::Identity() * wheel_scale_sigma * wheel_scale_sigma;
   Reset(x0, P0);
 }
@@ -114,7 +101,7 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
 void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P,
                       const Eigen::Vector2d& wheel_scale) {
   Reset(x, P.topLeftCorner<3, 3>());
-  if (consider_) C_ = P.topRightCorner<3, 2>();
+  if (has_scale_states_) C_ = P.topRightCorner<3, 2>();
   if (estimate_) {
     b_ = wheel_scale;
     P_scale_ = P.bottomRightCorner<2, 2>();
@@ -137,7 +124,7 @@ void PoseEkf::ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::Matrix
                                K * R_independent * K.transpose());
   x_ += K * nu;
   x_[kTheta] = Wrapped(x_[kTheta]);
-  if (!consider_) {
+  if (!has_scale_states_) {
     P_ = Symmetrized(I_KH * P_prior * I_KH.transpose() + K * R * K.transpose());
     return;
   }
@@ -170,7 +157,7 @@ AugmentedCovariance PoseEkf::augmented_covariance() const {
 void PoseEkf::Predict(const MotionPrediction& prediction) {
   x_ = prediction.mean;
   x_[kTheta] = Wrapped(x_[kTheta]);
-  if (consider_) {
+  if (has_scale_states_) {
     // [pose; b] = [F B; 0 I] [pose; b] + noise: the augmented F P F^T, expanded by blocks.
     const Eigen::Matrix3d& F = prediction.F;
     const Eigen::Matrix<double, 3, 2>& B = prediction.B;
@@ -208,6 +195,14 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
       ++report.rejected_invalid;
       continue;
     }
+    // The split only feeds the independent-covariance books, but a bad one would poison them.
+    const Eigen::Index m = candidate.nu.size();
+    if (measurement.R_shared.size() > 0 &&
+        (measurement.R_shared.rows() != m || measurement.R_shared.cols() != m ||
+         !IsSplitOf(measurement.R_shared, measurement.R))) {
+      ++report.rejected_invalid;
+      continue;
+    }
 
     // (2) Mahalanobis gate on the measurement alone: d^2 = nu_i^T S_i^-1 nu_i,
     //     S_i = H_i P H_i^T + R_i, against the chi-square quantile of its dimension.
@@ -234,9 +229,7 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
     H.middleRows(row, m) = item.H;
     R.block(row, row, m, m) = *item.R;
     R_independent.block(row, row, m, m) = *item.R;
-    if (item.R_shared->rows() == m && item.R_shared->cols() == m) {
-      R_independent.block(row, row, m, m) -= *item.R_shared;
-    }
+    if (item.R_shared->size() > 0) R_independent.block(row, row, m, m) -= *item.R_shared;
     row += m;
   }
 
@@ -308,8 +301,9 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
     const bool has_source = shared && shared->jacobian.rows() == m &&
                             shared->jacobian.cols() == 3 && shared->jacobian.allFinite() &&
                             shared->covariance.allFinite() && shared->pose.allFinite();
-    if (joint && (!has_source || (source != nullptr && !SameSource(*source, *shared)))) {
-      ++report.rejected_invalid;  // no known cross-correlation with the rest of the group
+    if ((shared && !has_source) ||
+        (joint && (!has_source || (source != nullptr && !SameSource(*source, *shared))))) {
+      ++report.rejected_invalid;  // malformed, or no known cross-correlation with the group
       continue;
     }
     if (measurement.R_shared.size() == 0) {

@@ -16,12 +16,14 @@ struct CorrectionReport {
   int fused = 0;             // measurements stacked into the update
   int gated = 0;             // failed the chi-square gate, skipped
   int rejected_invalid = 0;  // non-finite, inconsistent dimensions or R not SPD, skipped
-  double nis = 0;            // normalised innovation squared of the stacked update
+  // Normalised innovation squared of the stacked update (CI per measurement: the sum of its
+  // updates' NIS).
+  double nis = 0;
 };
 
-// How split CI may use what it knows of the correlation's structure. Both are consistent
-// and less conservative than the defaults, yet measured here to cost position RMSE (see the
-// README: the pose-only model misses the terrain's bias, and CI's discount compensates).
+// How split CI groups a step's peer measurements and what it assumes of their correlation
+// with us. The defaults are split CI per measurement, safe whatever the correlation; each
+// option is measured in the README ("Results: the real swarm").
 struct CiOptions {
   // Fuse the measurements carrying one peer estimate (Measurement::shared_source) jointly,
   // one omega; otherwise one update, one omega per measurement.
@@ -42,6 +44,7 @@ struct CiOptions {
   // like omega (eps = (1 - omega) / omega). 1 is split CI itself (P / omega, R_s / (1 - omega)),
   // consistent whatever the correlation; 0 is the naive update. Below 1 it is only consistent
   // while the bound holds: an assumption about the swarm, not something the filter knows.
+  // With split_own_covariance the bound is on the dependent part P - independent_covariance().
   double correlation_bound = 1.0;
 };
 
@@ -57,7 +60,10 @@ using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 // mean 0), so the pose estimate and the 3x3 covariance() stay what peers need; but their
 // cross-covariance C with the pose is propagated and updated, so P covers the bias and the
 // gains know that the odometry error is correlated over time. Split CI inflates only the pose
-// block: the shared part of a peer measurement is taken as uncorrelated with our wheels.
+// block: the shared part of a peer measurement is taken as uncorrelated with our wheels. That
+// is an assumption, not a bound: a peer's estimate holds our past pose error, which is
+// correlated with b once we drive, so C and P_b may come out tighter than a rigorous bound
+// (which inflates the whole 5x5; measured more conservative still, see the README).
 //
 // With WheelScaleStates::kEstimate the same two states are estimated instead: they get their
 // gain rows (b += K_b nu, the 5x5 Joseph form) and the odometry is integrated with the
@@ -108,7 +114,7 @@ class PoseEkf {
 
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
-  bool considers_wheel_scale() const { return consider_; }
+  bool has_wheel_scale_states() const { return has_scale_states_; }
   bool estimates_wheel_scale() const { return estimate_; }
   // The estimate of (b_left, b_right); zero unless they are estimated.
   const Eigen::Vector2d& wheel_scale() const { return b_; }
@@ -152,7 +158,7 @@ class PoseEkf {
 
   Pose2 x_;
   Eigen::Matrix3d P_;
-  bool consider_ = false;  // has wheel-scale states (considered or estimated)
+  bool has_scale_states_ = false;  // has wheel-scale states (considered or estimated)
   bool estimate_ = false;  // ... and estimates them
   Eigen::Vector2d b_ = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> C_ = Eigen::Matrix<double, 3, 2>::Zero();

@@ -53,6 +53,25 @@ TEST(JointPoseEkf, BadObservationsAreRejected) {
   EXPECT_TRUE(ekf.pose(0).allFinite());
 }
 
+// A zero or indefinite R (a fix with sigma 0, a forged sample) is refused like PoseEkf does.
+TEST(JointPoseEkf, CovarianceThatIsNotPositiveDefiniteIsRejected) {
+  JointPoseEkf ekf({Pose2::Zero(), Pose2(1.0, 0.0, 0.0)},
+                   {Eigen::Matrix3d::Identity() * 0.01, Eigen::Matrix3d::Identity() * 0.01});
+  const Eigen::Matrix3d P0_before = ekf.covariance(0), P1_before = ekf.covariance(1);
+  const std::vector<JointObservation> bad = {
+      {JointObservation::Kind::kPositionFix, 0, -1, Eigen::Vector2d(0.01, 0.0),
+       Eigen::Matrix2d::Zero()},
+      {JointObservation::Kind::kPositionFix, 1, -1, Eigen::Vector2d(1.0, 0.0),
+       Eigen::Vector2d(1e-4, -1e-4).asDiagonal().toDenseMatrix()},
+      {JointObservation::Kind::kHeading, 0, -1, Eigen::VectorXd::Zero(1),
+       Eigen::MatrixXd::Identity(2, 2) * 1e-4}};
+  const CorrectionReport report = ekf.Correct(bad);
+  EXPECT_EQ(report.rejected_invalid, 3);
+  EXPECT_EQ(report.fused, 0);
+  EXPECT_TRUE(ekf.covariance(0).isApprox(P0_before));
+  EXPECT_TRUE(ekf.covariance(1).isApprox(P1_before));
+}
+
 
 // A robot drives on terrain whose wheels have a constant scale error drawn from the prior,
 // with a heading measurement every step and a position fix every 100 steps. A white Q cannot

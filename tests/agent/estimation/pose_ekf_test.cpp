@@ -649,5 +649,38 @@ TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
   EXPECT_GT(naive_sum / kTrials, upper);
 }
 
+// A split that is not one (NaN, or larger than R) must not reach the filter's books, and a
+// shared source with a malformed Jacobian is refused in every CI grouping.
+TEST(PoseEkf, MalformedSharedPartsAreRejectedNotFused) {
+  const PoseEkf prior = DrivenEstimatingFilter();
+  Measurement nan_split = CorrelatedFix(prior.state().head<2>(), 0.01);
+  nan_split.R_shared(0, 0) = std::nan("");
+  Measurement too_large = CorrelatedFix(prior.state().head<2>(), 0.01);
+  too_large.R_shared = too_large.R * 2.0;
+  PeerSightingInput sighting;
+  sighting.other_pose = prior.state() + Pose2(2.0, 0.6, -1.0);
+  sighting.range_bearing = LinearizeRangeBearing(prior.state(), sighting.other_pose).predicted;
+  sighting.sensor_covariance = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
+  sighting.other_covariance = Eigen::Vector3d(0.004, 0.002, 1e-4).asDiagonal();
+  Measurement wrong_jacobian = MakeDetectorSideMeasurement(sighting, prior.state(), "peer");
+  ASSERT_TRUE(wrong_jacobian.shared_source.has_value());
+  wrong_jacobian.shared_source->jacobian = Eigen::MatrixXd::Ones(3, 2);
+  const std::vector<Measurement> bad = {nan_split, too_large, wrong_jacobian};
+
+  // The plain update ignores the shared source (naive takes all of R as independent).
+  PoseEkf plain = prior;
+  EXPECT_EQ(plain.Correct(std::span<const Measurement>(bad.data(), 2), 1.0).rejected_invalid, 2);
+  for (const CiOptions options :
+       {CiOptions{}, CiOptions{.joint_per_source = true}, CiOptions{.one_weight_per_step = true}}) {
+    PoseEkf ci = prior;
+    const CorrectionReport report = ci.CorrectPeersCovarianceIntersection(bad, 1.0, options);
+    EXPECT_EQ(report.rejected_invalid, 3);
+    EXPECT_EQ(report.fused, 0);
+    EXPECT_TRUE(ci.augmented_covariance().isApprox(prior.augmented_covariance()));
+  }
+  EXPECT_TRUE(plain.augmented_covariance().isApprox(prior.augmented_covariance()));
+  EXPECT_TRUE(plain.independent_covariance().allFinite());
+}
+
 }  // namespace
 }  // namespace swarm::estimation
