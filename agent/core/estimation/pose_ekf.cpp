@@ -95,7 +95,6 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_[kTheta] = Wrapped(x_[kTheta]);
   P_ = Symmetrized(P);
   C_.setZero();
-  P_independent_ = Eigen::Matrix3d::Zero();  // whatever came before may be known to others
 }
 
 void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P,
@@ -116,12 +115,8 @@ Eigen::MatrixXd PoseEkf::ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S,
 
 void PoseEkf::ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
                         const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                        const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior,
-                        const Eigen::Matrix3d& P_independent_prior,
-                        const Eigen::MatrixXd& R_independent) {
+                        const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior) {
   const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  P_independent_ = Symmetrized(I_KH * P_independent_prior * I_KH.transpose() +
-                               K * R_independent * K.transpose());
   x_ += K * nu;
   x_[kTheta] = Wrapped(x_[kTheta]);
   if (!has_scale_states_) {
@@ -168,20 +163,18 @@ void PoseEkf::Predict(const MotionPrediction& prediction) {
   } else {
     P_ = Symmetrized(prediction.F * P_ * prediction.F.transpose() + prediction.Q);
   }
-  P_independent_ =
-      Symmetrized(prediction.F * P_independent_ * prediction.F.transpose() + prediction.Q);
 }
 
 CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
                                   double gate_probability) {
   CorrectionReport report;
 
-  // Accepted measurements: innovation nu_i, Jacobian H_i and covariance R_i.
+  // Accepted measurements: innovation nu_i, Jacobian H_i and covariance R_i (all of it taken
+  // as independent of our estimate: R_shared is for split CI).
   struct Accepted {
     Eigen::VectorXd nu;
     Eigen::MatrixXd H;
     const Eigen::MatrixXd* R;
-    const Eigen::MatrixXd* R_shared;
   };
   std::vector<Accepted> accepted;
   accepted.reserve(measurements.size());
@@ -189,17 +182,8 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
 
   for (const Measurement& measurement : measurements) {
     // (0) Validate and (1) linearise at the prior x: nu_i = z_i - h_i(x), angles wrapped.
-    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), &measurement.R,
-                       &measurement.R_shared};
+    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), &measurement.R};
     if (!Linearize(measurement, x_, &candidate.nu, &candidate.H)) {
-      ++report.rejected_invalid;
-      continue;
-    }
-    // The split only feeds the independent-covariance books, but a bad one would poison them.
-    const Eigen::Index m = candidate.nu.size();
-    if (measurement.R_shared.size() > 0 &&
-        (measurement.R_shared.rows() != m || measurement.R_shared.cols() != m ||
-         !IsSplitOf(measurement.R_shared, measurement.R))) {
       ++report.rejected_invalid;
       continue;
     }
@@ -221,15 +205,12 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   Eigen::VectorXd nu(stacked_dim);
   Eigen::MatrixXd H(stacked_dim, 3);
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
-  Eigen::MatrixXd R_independent = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
   Eigen::Index row = 0;
   for (const Accepted& item : accepted) {
     const Eigen::Index m = item.nu.size();
     nu.segment(row, m) = item.nu;
     H.middleRows(row, m) = item.H;
     R.block(row, row, m, m) = *item.R;
-    R_independent.block(row, row, m, m) = *item.R;
-    if (item.R_shared->size() > 0) R_independent.block(row, row, m, m) -= *item.R_shared;
     row += m;
   }
 
@@ -251,25 +232,21 @@ CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
   //     rounding and for any gain, unlike (I - K H) P. With wheel-scale states the same over
   //     (pose, b), their gain K_b = C^T H^T S^-1 (zero for consider states, which then keep
   //     P_b and get C = (I - K H) C).
-  ApplyGain(K, S_llt, H, R, nu, P_, P_independent_, R_independent);
+  ApplyGain(K, S_llt, H, R, nu, P_);
 
   report.fused = static_cast<int>(accepted.size());
   return report;
 }
 
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measurement,
-                                                        double gate_probability,
-                                                        bool split_own_covariance) {
+                                                        double gate_probability) {
   return CorrectCovarianceIntersection(std::span<const Measurement>(&measurement, 1),
-                                       gate_probability, split_own_covariance);
+                                       gate_probability);
 }
 
 CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                        double gate_probability,
-                                                        bool split_own_covariance) {
-  return SplitCovarianceIntersection(group, gate_probability,
-                                     {.split_own_covariance = split_own_covariance},
-                                     /*one_source=*/true);
+                                                        double gate_probability) {
+  return SplitCovarianceIntersection(group, gate_probability, CiOptions(), /*one_source=*/true);
 }
 
 CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measurement> group,
@@ -375,13 +352,8 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
     report.rejected_invalid += static_cast<int>(accepted.size());
     return report;
   }
-  // Our own P may split the same way: P_independent_ (built since our estimate last left us)
-  // cannot be in any peer's estimate and need not be inflated; P(omega) = prior_factor P_d + P_i.
-  const Eigen::Matrix3d P_i =
-      options.split_own_covariance ? P_independent_ : Eigen::Matrix3d::Zero().eval();
-  const Eigen::Matrix3d P_d = P_ - P_i;
   const auto inflated_P = [&](double omega) -> Eigen::Matrix3d {
-    return prior_factor(omega) * P_d + P_i;
+    return prior_factor(omega) * P_;
   };
   const auto fused_trace = [&](double omega) {
     const Eigen::LLT<Eigen::MatrixXd> R_llt(inflated_R(omega));
@@ -411,7 +383,7 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
   report.nis = nu.dot(S_plain.solve(nu));
   // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
   // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
-  ApplyGain(K, S_ci, H, R_ci, nu, P_ci, P_i, R_independent);
+  ApplyGain(K, S_ci, H, R_ci, nu, P_ci);
   report.fused = static_cast<int>(accepted.size());
   return report;
 }

@@ -28,9 +28,6 @@ struct CiOptions {
   // Fuse the measurements carrying one peer estimate (Measurement::shared_source) jointly,
   // one omega; otherwise one update, one omega per measurement.
   bool joint_per_source = false;
-  // Leave independent_covariance() uninflated. Only for a caller that calls MarkShared()
-  // whenever its estimate may have reached a peer.
-  bool split_own_covariance = false;
   // One split-CI update, one omega, for all of a step's peer measurements (the greedy step's
   // stacked correction): our prior is discounted once per step, not once per measurement.
   // Different peers' estimates are then taken as uncorrelated with each other (each may still
@@ -44,7 +41,6 @@ struct CiOptions {
   // like omega (eps = (1 - omega) / omega). 1 is split CI itself (P / omega, R_s / (1 - omega)),
   // consistent whatever the correlation; 0 is the naive update. Below 1 it is only consistent
   // while the bound holds: an assumption about the swarm, not something the filter knows.
-  // With split_own_covariance the bound is on the dependent part P - independent_covariance().
   double correlation_bound = 1.0;
 };
 
@@ -93,16 +89,14 @@ class PoseEkf {
   // omega P^-1 + H^T (R - R_shared + R_shared / (1 - omega))^-1 H, omega in (0, 1) minimising
   // the trace of the result. Consistent whatever the correlation; gated like Correct().
   CorrectionReport CorrectCovarianceIntersection(const Measurement& measurement,
-                                                 double gate_probability = 0.99,
-                                                 bool split_own_covariance = false);
+                                                 double gate_probability = 0.99);
 
   // The same for a group of measurements that all carry ONE shared source
   // (Measurement::shared_source, equal for all): one omega for the group, the source's error
   // stacked with its cross-correlations J_i P_o J_j^T, the sensors' noises independent.
   // Each member is gated on its own; members without that source are refused as invalid.
   CorrectionReport CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                 double gate_probability = 0.99,
-                                                 bool split_own_covariance = false);
+                                                 double gate_probability = 0.99);
 
   // A step's peer measurements by split CI, one update per measurement (or per source, or one
   // for the step, see CiOptions), those with the largest shared uncertainty first, so that
@@ -122,24 +116,16 @@ class PoseEkf {
   const Eigen::Matrix<double, 3, 2>& pose_scale_covariance() const { return C_; }
   AugmentedCovariance augmented_covariance() const;
 
-  // Our estimate has been given to others (a peer fused it, or may have): from now on any
-  // part of its error may come back inside a peer's, so none of P counts as independent.
-  void MarkShared() { P_independent_.setZero(); }
-  // The part of P accumulated since the last MarkShared() (process noise, own sensors):
-  // independent of every peer's estimate, so split CI need not inflate it.
-  const Eigen::Matrix3d& independent_covariance() const { return P_independent_; }
-
-  // Same preconditions as the constructor. Everything is then taken as possibly shared; the
-  // pose is taken as uncorrelated with the wheel-scale states, whose estimate and covariance
-  // stay.
+  // Same preconditions as the constructor. The pose is then taken as uncorrelated with the
+  // wheel-scale states, whose estimate and covariance stay.
   void Reset(const Pose2& x, const Eigen::Matrix3d& P);
   // Back to a state saved with state(), wheel_scale() and augmented_covariance() (a replay):
-  // exact, the wheel-scale states' part included. Everything is then taken as possibly shared.
+  // exact, the wheel-scale states' part included.
   void Restore(const Pose2& x, const AugmentedCovariance& P,
                const Eigen::Vector2d& wheel_scale = Eigen::Vector2d::Zero());
 
  private:
-  // Split CI over `group` (options' split_own_covariance and correlation_bound); with
+  // Split CI over `group` (with options' correlation_bound); with
   // `one_source` every member must carry the same shared source.
   CorrectionReport SplitCovarianceIntersection(std::span<const Measurement> group,
                                                double gate_probability, const CiOptions& options,
@@ -149,12 +135,10 @@ class PoseEkf {
   Eigen::MatrixXd ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S, const Eigen::MatrixXd& H) const;
   // x += K nu (b += K_b nu when estimated) and the Joseph form from the pose prior `P_prior`
   // (CI-inflated or not; with wheel-scale states over (pose, b), C and P_b as they are) and R,
-  // for the innovation covariance S the gain came from. P_independent_ likewise, from
-  // `P_independent_prior` and the sensors' own noise `R_independent`.
+  // for the innovation covariance S the gain came from.
   void ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
                  const Eigen::MatrixXd& H, const Eigen::MatrixXd& R, const Eigen::VectorXd& nu,
-                 const Eigen::Matrix3d& P_prior, const Eigen::Matrix3d& P_independent_prior,
-                 const Eigen::MatrixXd& R_independent);
+                 const Eigen::Matrix3d& P_prior);
 
   Pose2 x_;
   Eigen::Matrix3d P_;
@@ -163,7 +147,6 @@ class PoseEkf {
   Eigen::Vector2d b_ = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> C_ = Eigen::Matrix<double, 3, 2>::Zero();
   Eigen::Matrix2d P_scale_ = Eigen::Matrix2d::Zero();  // covariance of b (the prior if considered)
-  Eigen::Matrix3d P_independent_ = Eigen::Matrix3d::Zero();  // P_i <= P
 };
 
 }  // namespace swarm::estimation

@@ -649,8 +649,9 @@ TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
   EXPECT_GT(naive_sum / kTrials, upper);
 }
 
-// A split that is not one (NaN, or larger than R) must not reach the filter's books, and a
-// shared source with a malformed Jacobian is refused in every CI grouping.
+// A split that is not one (NaN, or larger than R) and a shared source with a malformed
+// Jacobian are refused in every CI grouping. (The plain update takes all of R as independent
+// and ignores both.)
 TEST(PoseEkf, MalformedSharedPartsAreRejectedNotFused) {
   const PoseEkf prior = DrivenEstimatingFilter();
   Measurement nan_split = CorrelatedFix(prior.state().head<2>(), 0.01);
@@ -667,9 +668,6 @@ TEST(PoseEkf, MalformedSharedPartsAreRejectedNotFused) {
   wrong_jacobian.shared_source->jacobian = Eigen::MatrixXd::Ones(3, 2);
   const std::vector<Measurement> bad = {nan_split, too_large, wrong_jacobian};
 
-  // The plain update ignores the shared source (naive takes all of R as independent).
-  PoseEkf plain = prior;
-  EXPECT_EQ(plain.Correct(std::span<const Measurement>(bad.data(), 2), 1.0).rejected_invalid, 2);
   for (const CiOptions options :
        {CiOptions{}, CiOptions{.joint_per_source = true}, CiOptions{.one_weight_per_step = true}}) {
     PoseEkf ci = prior;
@@ -678,8 +676,6 @@ TEST(PoseEkf, MalformedSharedPartsAreRejectedNotFused) {
     EXPECT_EQ(report.fused, 0);
     EXPECT_TRUE(ci.augmented_covariance().isApprox(prior.augmented_covariance()));
   }
-  EXPECT_TRUE(plain.augmented_covariance().isApprox(prior.augmented_covariance()));
-  EXPECT_TRUE(plain.independent_covariance().allFinite());
 }
 
 }  // namespace

@@ -201,31 +201,5 @@ TEST(CovarianceIntersectionUpdate, GroupOfDifferentSourcesIsRefused) {
             2);
 }
 
-// What accumulated since our estimate last left us (here: all of it, process noise) is in no
-// peer's estimate, so CI must not discount it: the update is then the plain Kalman update.
-TEST(CovarianceIntersectionUpdate, OwnIndependentPartIsNotInflated) {
-  const Pose2 us(0.0, 0.0, 0.0);
-  PoseEkf fresh(us, Eigen::Matrix3d::Identity() * 1e-12);
-  MotionPrediction still{us, Eigen::Matrix3d::Identity(), Eigen::Matrix<double, 3, 2>::Zero(),
-                         Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal()};
-  fresh.Predict(still);
-  EXPECT_TRUE(fresh.independent_covariance().isApprox(fresh.covariance(), 1e-9));
-  PoseEkf shared = fresh;
-  shared.MarkShared();
-  EXPECT_TRUE(shared.independent_covariance().isZero());
-  PoseEkf plain = fresh;
-
-  const Pose2 peer(2.0, 0.5, 0.0);
-  const Eigen::Matrix2d R = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
-  const Measurement m = MakeDetectorSideMeasurement(
-      {H(us, peer) + Eigen::Vector2d(0.05, 0.01), R, peer, Eigen::Matrix3d::Identity() * 0.004},
-      us, "peer");
-  ASSERT_EQ(fresh.CorrectCovarianceIntersection(m, 0.99, /*split_own_covariance=*/true).fused, 1);
-  ASSERT_EQ(shared.CorrectCovarianceIntersection(m, 0.99, /*split_own_covariance=*/true).fused, 1);
-  ASSERT_EQ(plain.Correct(std::span<const Measurement>(&m, 1)).fused, 1);
-  EXPECT_TRUE(fresh.covariance().isApprox(plain.covariance(), 1e-3));
-  EXPECT_LT(fresh.covariance().trace(), 0.9 * shared.covariance().trace());
-}
-
 }  // namespace
 }  // namespace swarm::estimation
