@@ -51,9 +51,7 @@ std::vector<float> SimulateLidar(const std::vector<Segment>& segments, std::span
   return ranges;
 }
 
-WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
-                           double wheel_radius_m, const WheelSlipOptions& options,
-                           std::mt19937_64& rng) {
+WheelSlip DrawWheelSlip(const WheelSlipOptions& options, std::mt19937_64& rng) {
   double left_factor = 1.0;
   double right_factor = 1.0;
   if (options.random_sigma > 0.0) {
@@ -61,8 +59,13 @@ WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
     left_factor = slip(rng);
     right_factor = slip(rng);
   }
-  return {wheel_radius_m * left_rotation_rad * options.left_scale * left_factor,
-          wheel_radius_m * right_rotation_rad * options.right_scale * right_factor};
+  return {options.left_scale * left_factor, options.right_scale * right_factor};
+}
+
+WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
+                           double wheel_radius_m, const WheelSlipOptions& options,
+                           std::mt19937_64& rng) {
+  return DrawWheelSlip(options, rng).Travel(left_rotation_rad, right_rotation_rad, wheel_radius_m);
 }
 
 double SimulateImuYaw(double true_theta_rad, const ImuOptions& options, std::mt19937_64& rng) {

@@ -63,6 +63,18 @@ struct WheelTravel {
   double right_m;
 };
 
+// One step's ground travel per unit of wheel rotation and radius: the terrain's scale times
+// that step's random slip, drawn left then right.
+struct WheelSlip {
+  double left = 1.0;
+  double right = 1.0;
+  WheelTravel Travel(double left_rotation_rad, double right_rotation_rad,
+                     double wheel_radius_m) const {
+    return {wheel_radius_m * left_rotation_rad * left, wheel_radius_m * right_rotation_rad * right};
+  }
+};
+WheelSlip DrawWheelSlip(const WheelSlipOptions& options, std::mt19937_64& rng);
+
 // Ground travel [m, signed] of each wheel for wheel rotations [rad, signed] in one step.
 WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
                            double wheel_radius_m, const WheelSlipOptions& options,

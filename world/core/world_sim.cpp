@@ -256,9 +256,9 @@ std::vector<SensorFrame> WorldSim::Step() {
                                                        : state.autopilot.Command(state.last_scan);
     const double left_rotation = command.left_rad_s * dt;
     const double right_rotation = command.right_rad_s * dt;
-    const WheelTravel travel =
-        ApplyWheelSlip(left_rotation, right_rotation, options_.geometry.wheel_radius_m,
-                       options_.slip, state.slip_rng);
+    const double radius = options_.geometry.wheel_radius_m;
+    const WheelSlip slip = DrawWheelSlip(options_.slip, state.slip_rng);
+    const WheelTravel travel = slip.Travel(left_rotation, right_rotation, radius);
     const Pose2 candidate = IntegrateDiffDrive(true_poses_[i], travel.left_m, travel.right_m,
                                                options_.geometry.wheel_base_m);
     if (Collides(i, candidate)) {
@@ -266,13 +266,21 @@ std::vector<SensorFrame> WorldSim::Step() {
       // the contact. Holding the heading too would deadlock two robots that meet side by side:
       // neither sees the other in its middle third, so neither would ever turn away.
       // Pushing against the obstacle stalls the wheels' common (forward) motion: the motor
-      // controller's current limit holds them, so the encoders count only the turn. Wheels
-      // spinning freely on the spot would add phantom travel no filter could explain.
+      // controller's current limit holds them, so the wheels turn, and the encoders count,
+      // only the difference. Wheels spinning freely on the spot would add phantom travel no
+      // filter could explain; and the yaw comes from the wheels' real (stalled) turn: taken
+      // from the unstalled candidate, the forward command's slip and scale asymmetry would
+      // turn the robot by an amount its encoders never saw.
       ++state.blocked_steps;
-      true_poses_[i][kTheta] = candidate[kTheta];
       const double common_rotation = 0.5 * (left_rotation + right_rotation);
-      state.encoder_left_rad += left_rotation - common_rotation;
-      state.encoder_right_rad += right_rotation - common_rotation;
+      const double left_turn = left_rotation - common_rotation;
+      const double right_turn = right_rotation - common_rotation;
+      const WheelTravel turn = slip.Travel(left_turn, right_turn, radius);
+      true_poses_[i][kTheta] = WrapAngle(true_poses_[i][kTheta] +
+                                         (turn.right_m - turn.left_m) /
+                                             options_.geometry.wheel_base_m);
+      state.encoder_left_rad += left_turn;
+      state.encoder_right_rad += right_turn;
     } else {
       true_poses_[i] = candidate;
       state.encoder_left_rad += left_rotation;

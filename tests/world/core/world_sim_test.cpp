@@ -106,6 +106,41 @@ TEST(WorldSim, BlockedRobotStallsItsForwardMotion) {
   EXPECT_LT(frame.encoder_left_rad, static_cast<double>(100 - sim.blocked_steps(0) + 1) * 5.0 * 0.032);
 }
 
+// Pushing straight into a wall on unequal wheels: while blocked the wheels do not turn, so
+// neither the heading nor the encoders change. (Taking the yaw of the unstalled motion turned
+// the robot by the forward command's scale asymmetry, which its encoders never saw.)
+TEST(WorldSim, BlockedRobotTurnsOnlyAsItsEncodersSay) {
+  WorldOptions options = StraightDriveOptions();
+  options.autopilot.stop_distance_m = 0.01;  // effectively blind: drives into the wall
+  options.autopilot.clear_distance_m = 0.02;
+  options.slip.left_scale = 0.95;
+  options.slip.random_sigma = 0.02;
+  Arena arena;
+  arena.walls.push_back({Eigen::Vector2d(1.0, -3.0), Eigen::Vector2d(1.0, 3.0)});
+  WorldSim sim(arena, {{0, Pose2(0.0, 0.0, 0.0)}}, options);
+  int blocked_before = 0;
+  double theta_before = 0.0;
+  SensorFrame previous = sim.initial_frames()[0];
+  int blocked_steps_checked = 0;
+  for (int k = 0; k < 300; ++k) {
+    const SensorFrame frame = sim.Step()[0];
+    if (sim.blocked_steps(0) > blocked_before) {
+      const double encoder_turn = (frame.encoder_right_rad - previous.encoder_right_rad) -
+                                  (frame.encoder_left_rad - previous.encoder_left_rad);
+      const double encoder_drive = (frame.encoder_right_rad - previous.encoder_right_rad) +
+                                   (frame.encoder_left_rad - previous.encoder_left_rad);
+      EXPECT_NEAR(encoder_turn, 0.0, 1e-12) << "step " << k + 1;  // straight command
+      EXPECT_NEAR(encoder_drive, 0.0, 1e-12) << "step " << k + 1;
+      EXPECT_NEAR(sim.true_poses()[0][kTheta], theta_before, 1e-12) << "step " << k + 1;
+      ++blocked_steps_checked;
+    }
+    blocked_before = sim.blocked_steps(0);
+    theta_before = sim.true_poses()[0][kTheta];
+    previous = frame;
+  }
+  EXPECT_GT(blocked_steps_checked, 50);
+}
+
 TEST(WorldSim, RobotsDoNotDriveIntoEachOther) {
   WorldOptions options = StraightDriveOptions();
   options.autopilot.stop_distance_m = 0.01;
