@@ -74,10 +74,10 @@ int RunAgentNode(const AgentNodeOptions& options) {
   // our estimates have every reader they will have (the other agents, the world, the monitor),
   // our detections every peer's (the monitor's recording reader is not waited for: a missed
   // step-0 detection only changes the drawing) and our own readers have every writer (the
-  // world's frames, each peer's estimates and detections), so step 0 is heard by all and a lockstep run is the same every
-  // time. Bounded: a peer that never comes is the lockstep stall rule's business. Our own
-  // reader and writer of a topic match each other too (one participant), so each count holds
-  // one more than the others.
+  // world's frames, each peer's estimates and detections), so step 0 is heard by all and a
+  // lockstep run is the same every time. Bounded: a peer that never comes is the lockstep
+  // stall rule's business. Our own reader and writer of a topic match each other too (one
+  // participant), so each count holds one more than the others.
   {
     const int peer_count = scenario.robot_size() - 1;
     const auto give_up = Clock::now() + std::chrono::duration<double>(scenario.timing().startup_timeout_s());

@@ -254,6 +254,10 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
                                                       const CiOptions& options,
                                                       bool one_source) {
   CorrectionReport report;
+  if (!(options.correlation_bound >= 0.0 && options.correlation_bound <= 1.0)) {
+    report.rejected_invalid = static_cast<int>(group.size());  // no bound to fuse them with
+    return report;
+  }
   const bool joint = group.size() > 1 && one_source;
   const Measurement::SharedSource* source = nullptr;
   struct Accepted {
@@ -338,10 +342,6 @@ CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measuremen
   //     trace((omega P^-1 + H^T R(omega)^-1 H)^-1). With a correlation bound rho < 1 the
   //     factors are 1 + rho (1 - omega) / omega and 1 + rho omega / (1 - omega) (CiOptions).
   const double rho = options.correlation_bound;
-  if (!(rho >= 0.0 && rho <= 1.0)) {
-    report.rejected_invalid += static_cast<int>(accepted.size());
-    return report;
-  }
   const auto prior_factor = [rho](double omega) { return 1.0 + rho * (1.0 - omega) / omega; };
   const auto shared_factor = [rho](double omega) { return 1.0 + rho * omega / (1.0 - omega); };
   const auto inflated_R = [&](double omega) -> Eigen::MatrixXd {
