@@ -62,12 +62,6 @@ WheelSlip DrawWheelSlip(const WheelSlipOptions& options, std::mt19937_64& rng) {
   return {options.left_scale * left_factor, options.right_scale * right_factor};
 }
 
-WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
-                           double wheel_radius_m, const WheelSlipOptions& options,
-                           std::mt19937_64& rng) {
-  return DrawWheelSlip(options, rng).Travel(left_rotation_rad, right_rotation_rad, wheel_radius_m);
-}
-
 double SimulateImuYaw(double true_theta_rad, const ImuOptions& options, std::mt19937_64& rng) {
   if (options.yaw_sigma_rad <= 0.0) return WrapAngle(true_theta_rad);
   std::normal_distribution<double> noise(0.0, options.yaw_sigma_rad);

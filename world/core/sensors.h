@@ -64,7 +64,8 @@ struct WheelTravel {
 };
 
 // One step's ground travel per unit of wheel rotation and radius: the terrain's scale times
-// that step's random slip, drawn left then right.
+// that step's random slip, drawn left then right. Travel() gives each wheel's ground travel
+// [m, signed] for wheel rotations [rad, signed] in that step.
 struct WheelSlip {
   double left = 1.0;
   double right = 1.0;
@@ -75,10 +76,6 @@ struct WheelSlip {
 };
 WheelSlip DrawWheelSlip(const WheelSlipOptions& options, std::mt19937_64& rng);
 
-// Ground travel [m, signed] of each wheel for wheel rotations [rad, signed] in one step.
-WheelTravel ApplyWheelSlip(double left_rotation_rad, double right_rotation_rad,
-                           double wheel_radius_m, const WheelSlipOptions& options,
-                           std::mt19937_64& rng);
 
 // Yaw-only IMU: reports WrapAngle(true theta + N(0, yaw_sigma_rad)), world frame, rad.
 struct ImuOptions {

@@ -276,9 +276,8 @@ std::vector<SensorFrame> WorldSim::Step() {
       const double left_turn = left_rotation - common_rotation;
       const double right_turn = right_rotation - common_rotation;
       const WheelTravel turn = slip.Travel(left_turn, right_turn, radius);
-      true_poses_[i][kTheta] = WrapAngle(true_poses_[i][kTheta] +
-                                         (turn.right_m - turn.left_m) /
-                                             options_.geometry.wheel_base_m);
+      true_poses_[i][kTheta] = IntegrateDiffDrive(true_poses_[i], turn.left_m, turn.right_m,
+                                                  options_.geometry.wheel_base_m)[kTheta];
       state.encoder_left_rad += left_turn;
       state.encoder_right_rad += right_turn;
     } else {

@@ -107,14 +107,14 @@ TEST(WheelSlip, EncodersAreExactAndTheGroundScales) {
   std::mt19937_64 rng(3);
   WheelSlipOptions exact;
   exact.random_sigma = 0.0;
-  const WheelTravel straight = ApplyWheelSlip(2.0, -1.0, 0.1, exact, rng);
+  const WheelTravel straight = DrawWheelSlip(exact, rng).Travel(2.0, -1.0, 0.1);
   EXPECT_DOUBLE_EQ(straight.left_m, 0.2);
   EXPECT_DOUBLE_EQ(straight.right_m, -0.1);
 
   WheelSlipOptions sand = exact;
   sand.left_scale = 0.5;
   sand.right_scale = 0.8;
-  const WheelTravel scaled = ApplyWheelSlip(2.0, 2.0, 0.1, sand, rng);
+  const WheelTravel scaled = DrawWheelSlip(sand, rng).Travel(2.0, 2.0, 0.1);
   EXPECT_DOUBLE_EQ(scaled.left_m, 0.1);
   EXPECT_DOUBLE_EQ(scaled.right_m, 0.16);
 }
@@ -126,7 +126,7 @@ TEST(WheelSlip, RandomSlipIsUnbiasedWithSigmaSpread) {
   double sum = 0.0;
   double sum_squares = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double factor = ApplyWheelSlip(1.0, 1.0, 1.0, options, rng).left_m;
+    const double factor = DrawWheelSlip(options, rng).Travel(1.0, 1.0, 1.0).left_m;
     sum += factor;
     sum_squares += factor * factor;
   }
