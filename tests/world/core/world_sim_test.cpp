@@ -118,7 +118,7 @@ TEST(WorldSim, BlockedRobotTurnsOnlyAsItsEncodersSay) {
   Arena arena;
   arena.walls.push_back({Eigen::Vector2d(1.0, -3.0), Eigen::Vector2d(1.0, 3.0)});
   WorldSim sim(arena, {{0, Pose2(0.0, 0.0, 0.0)}}, options);
-  int blocked_before = 0;
+  int64_t blocked_before = 0;
   double theta_before = 0.0;
   SensorFrame previous = sim.initial_frames()[0];
   int blocked_steps_checked = 0;
