@@ -1,4 +1,4 @@
-# Benchmarks (Google Benchmark): figures for the README, never pass/fail.
+# Benchmarks (Google Benchmark): figures for docs/results.md, never pass/fail.
 
 # The agent's per-step budget (deploy/, bench/agent_budget.sh): the pipeline on simulated
 # frames, no DDS. A plain executable so callgrind can count exactly the measured steps.
@@ -8,6 +8,6 @@ target_link_libraries(agent_step_bench PRIVATE swarm_agent_pipeline swarm_comms 
                       swarm_process swarm_warnings)
 target_compile_definitions(agent_step_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Cost of the greedy correction for k = 0, 1, 5, 20 peers (README's figures).
+# Cost of the greedy correction for k = 0, 1, 5, 20 peers (bench/results.sh correction).
 add_executable(fused_correction_bench fused_correction_bench.cpp)
 target_link_libraries(fused_correction_bench PRIVATE swarm_estimation benchmark::benchmark swarm_warnings)

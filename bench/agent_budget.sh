@@ -8,7 +8,7 @@
 #   --bin          native build's bin folder (default build/release/bin: needs agent_step_bench,
 #                  swarm, world, monitor, agent)
 #   --aarch64-bin  aarch64 build's bin folder (default build/aarch64/bin)
-# Bounded: every run is under `timeout -s KILL`. Prints a summary block for the README.
+# Bounded: every run is under `timeout -s KILL`. Prints a summary block (its figures are in docs/results.md).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 bin=$repo/build/release/bin

@@ -7,7 +7,7 @@
 # configs of Cyclone DDS, spdlog and fmt, and libprotobuf) but no CMAKE_FIND_ROOT_PATH.
 # Generators (idlc, protoc) are the host's: programs are never looked up as target binaries.
 #
-# SWARM_CROSS_STATIC_PROTOBUF=ON (below) makes a mostly-static agent (see deploy/README.md).
+# SWARM_CROSS_STATIC_PROTOBUF=ON (below) makes a mostly-static agent (see docs/deployment.md).
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
@@ -29,7 +29,7 @@ endif()
 # shared libspdlog (a C++ library) needs it anyway, and two copies of libstdc++ in one process
 # (-static-libstdc++ next to a shared C++ library) is unsafe. Debian ships no static libddsc,
 # libspdlog or libfmt: a fully static agent needs Cyclone built from source and spdlog's
-# header-only target (see deploy/README.md).
+# header-only target (see docs/deployment.md).
 option(SWARM_CROSS_STATIC_PROTOBUF "Link libprotobuf statically into the agent" OFF)
 if(SWARM_CROSS_STATIC_PROTOBUF)
   set(Protobuf_USE_STATIC_LIBS ON)
