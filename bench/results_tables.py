@@ -164,7 +164,7 @@ def swarm_tables(runs):
                   "heading RMSE [rad]", "mean NEES", "95 % band", "position NEES (2 dof)",
                   "heading NEES (1 dof)"],
                  [[r["mode"], sig(r["rmse"]), sig(r["relative"]), num(r["peak"], 3),
-                   sig(r["heading"], 2), num(r["nees"], 2), r["band"],
+                   num(r["heading"], 4), num(r["nees"], 2), r["band"],
                    num(r["position_nees"], 2), num(r["heading_nees"], 2)] for r in rows])
     n = rows[0]["robots"] if rows else 0
     doc = (f"{command_of(summary)}; means over the {n} non-anchor robots; "
