@@ -1,5 +1,5 @@
 # probe: bring-up tool. Joins a run's DDS partition for a bounded time and lists the live
-# agents with their estimate rates, last estimates and lifecycle states (deploy/README.md).
+# agents with their estimate rates, last estimates and lifecycle states (docs/deployment.md).
 add_library(swarm_probe_census STATIC agent_census.cpp)
 target_include_directories(swarm_probe_census PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_probe_census PRIVATE swarm_warnings)
