@@ -84,8 +84,13 @@ fresh=false  # whether it ran anything (else, on --resume, its stored header lin
 # $runs/$table.header so that --resume re-tabulates kept runs under the line they were made with.
 header() {
   local file=$runs/$table.header
-  if ! $fresh && [ -f "$file" ]; then
-    cat "$file"
+  if ! $fresh; then
+    if [ -f "$file" ]; then
+      cat "$file"
+    else  # kept runs that this script did not make: say so rather than guess their provenance
+      echo "$1: tabulated $(date -u +%Y-%m-%d) by bench/results.sh from runs kept in $runs" \
+           "(made elsewhere: commit, machine and wall time not recorded)"
+    fi
     return 0
   fi
   local wall=$(( $(date +%s) - $2 ))
@@ -147,6 +152,8 @@ for table in "${tables[@]}"; do
       write swarm "$(header "Swarm, seed $seed" "$start" "$start_load")" "$runs/swarm" ;;
     seeds)
       dirs=()
+      # The swarm table's run, when there is one, is the first seed's row.
+      [ -f "$runs/swarm/summary.json" ] && dirs+=("$runs/swarm")
       for s in $seeds; do
         run "$runs/seed-$s" 3600 --scenario swarm --seed "$s"
         dirs+=("$runs/seed-$s")

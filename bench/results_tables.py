@@ -200,7 +200,10 @@ def seeds_tables(runs):
         summary = load_summary(run)
         command = command or summary
         by_mode = {r["mode"]: r for r in swarm_rows(summary)}
-        cells = [str(summary["seed"])]
+        # The swarm table's own run (results.sh passes it first) is marked as such.
+        from_swarm_table = os.path.basename(os.path.normpath(run)) == "swarm"
+        cells = [f"{summary['seed']} (the swarm table's run)" if from_swarm_table
+                 else str(summary["seed"])]
         for mode in wanted:
             r = by_mode.get(mode)
             if r is None:
