@@ -38,13 +38,19 @@ resume=false
 tables=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --build) build=$(cd "$2" && pwd); shift ;;
+    --build|--runs|--seed|--seeds)
+      [ $# -ge 2 ] || { echo "results.sh: $1 needs a value (try --help)" >&2; exit 2; } ;;
+  esac
+  case "$1" in
+    --build)
+      [ -d "$2" ] || { echo "results.sh: --build '$2' is not a folder" >&2; exit 2; }
+      build=$(cd "$2" && pwd); shift ;;
     --runs) runs=$2; shift ;;
     --resume) resume=true ;;
     --seed) seed=$2; shift ;;
     --seeds) seeds=$2; shift ;;
     --print) print=true ;;
-    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     paper|swarm|seeds|anchorless|comms|sweep|correction) tables+=("$1") ;;
     all) tables+=(paper swarm seeds anchorless comms sweep correction) ;;
     *) echo "results.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
