@@ -140,6 +140,14 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
   // Relative errors: the rows of one sampled step (same time) form one snapshot of the swarm.
   std::map<double, std::vector<const ErrorRow*>> snapshots;
   for (const ErrorRow& row : rows_) snapshots[row.time_s].push_back(&row);
+  // Rows arrive in whatever order the robots' estimates did; the fit sums over a snapshot, so
+  // a fixed order (by robot) makes the result the same to the bit from run to run.
+  const auto by_robot = [](const ErrorRow* a, const ErrorRow* b) {
+    return a->robot_id < b->robot_id;
+  };
+  for (auto& [time, snapshot] : snapshots) {
+    std::stable_sort(snapshot.begin(), snapshot.end(), by_robot);
+  }
   std::map<int, double> sum_sq_relative;
   for (const auto& [time, snapshot] : snapshots) {
     std::vector<Eigen::Vector2d> estimated, truth;
