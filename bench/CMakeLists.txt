@@ -4,7 +4,7 @@
 # frames, no DDS. A plain executable so callgrind can count exactly the measured steps.
 add_executable(agent_step_bench agent_step_bench.cpp ${PROJECT_SOURCE_DIR}/agent/scenario_options.cpp
                ${PROJECT_SOURCE_DIR}/world/scenario_options.cpp)
-target_link_libraries(agent_step_bench PRIVATE swarm_agent_pipeline swarm_comms swarm_world_core swarm_config
+target_link_libraries(agent_step_bench PRIVATE swarm_agent_pipeline swarm_comms swarm_world_files swarm_config
                       swarm_process swarm_warnings)
 target_compile_definitions(agent_step_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

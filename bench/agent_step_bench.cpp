@@ -15,6 +15,7 @@
 #include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/process/flags.h"
+#include "world/arena_file.h"
 #include "world/core/world_sim.h"
 #include "world/scenario_options.h"
 
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", loaded.error.c_str());
     return 2;
   }
-  const auto arena = swarm::world::LoadArenaCsv(swarm::config::ArenaPath(*loaded.scenario, loaded.directory));
+  const auto arena = swarm::world::LoadScenarioArena(*loaded.scenario, scenario_path);
   const auto mode = swarm::agent::ParseAgentMode(mode_name);
   if (!arena.arena || !mode) {
     std::fprintf(stderr, "agent_step_bench: %s\n", arena.arena ? "unknown --mode" : arena.error.c_str());

@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -43,6 +44,91 @@ std::string BinDir() {
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
   return error ? "." : exe.parent_path().string();
+}
+
+// Creates the run folder and writes the resolved scenario into it (every process reads that
+// copy); prints the run's banner. Returns the copy's absolute path, or "" (error printed).
+std::string StartRunFolder(const swarm::config::Scenario& scenario, const std::string& out_dir,
+                           Verbosity verbosity) {
+  std::error_code fs_error;
+  fs::create_directories(out_dir, fs_error);
+  if (fs_error) {
+    std::fprintf(stderr, "swarm: %s: cannot create run folder: %s\n", out_dir.c_str(),
+                 fs_error.message().c_str());
+    return "";
+  }
+  const std::string scenario_file = fs::absolute(out_dir + "/scenario.pbtxt").string();
+  if (const std::string error = swarm::config::WriteScenario(scenario, scenario_file); !error.empty()) {
+    std::fprintf(stderr, "swarm: %s\n", error.c_str());
+    return "";
+  }
+  if (verbosity != Verbosity::kQuiet) {
+    std::printf("swarm: scenario '%s', %d robots, %.0f s, seed %llu, run folder %s\n",
+                scenario.name().c_str(), scenario.robot_size(), scenario.duration_s(),
+                static_cast<unsigned long long>(scenario.seed()), out_dir.c_str());
+  }
+  return scenario_file;
+}
+
+// A finished mode's metrics.json with its comms.json (greedy modes have peers to hear; others
+// send nothing) as "comms"; nothing (error printed) when metrics.json is missing or malformed.
+std::optional<nlohmann::ordered_json> ReadModeMetrics(const std::string& mode_dir) {
+  std::ifstream in(mode_dir + "/metrics.json");
+  nlohmann::ordered_json mode_metrics = nlohmann::ordered_json::parse(in, nullptr, false);
+  if (mode_metrics.is_discarded()) {
+    std::fprintf(stderr, "swarm: %s/metrics.json missing or malformed\n", mode_dir.c_str());
+    return std::nullopt;
+  }
+  std::ifstream comms_in(mode_dir + "/comms.json");
+  if (comms_in) {
+    nlohmann::ordered_json comms = nlohmann::ordered_json::parse(comms_in, nullptr, false);
+    if (!comms.is_discarded()) mode_metrics["comms"] = std::move(comms);
+  }
+  return mode_metrics;
+}
+
+// Runs the scenario's modes one after another, each in <out_dir>/<mode>, from `shared` (the
+// options all trials have in common), and collects their metrics. Stops at the first failing
+// trial and returns its exit code (error printed); 0 when all finished.
+int RunModes(const swarm::config::Scenario& scenario, const std::string& out_dir,
+             const swarm::launcher::TrialOptions& shared, std::vector<nlohmann::ordered_json>* metrics) {
+  std::error_code fs_error;
+  for (const std::string& trial_mode : scenario.mode()) {
+    swarm::launcher::TrialOptions trial = shared;
+    trial.mode = trial_mode;
+    trial.mode_dir = fs::absolute(out_dir + "/" + trial_mode).string();
+    trial.run_id = "swarm-" + std::to_string(getpid()) + "-" + trial_mode;
+    fs::create_directories(trial.mode_dir + "/logs", fs_error);
+    const auto result = swarm::launcher::RunTrial(scenario, trial);
+    if (result.exit_code != 0) {
+      std::fprintf(stderr, "swarm: %s\n", result.error.c_str());
+      return result.exit_code;
+    }
+    std::optional<nlohmann::ordered_json> mode_metrics = ReadModeMetrics(trial.mode_dir);
+    if (!mode_metrics) return swarm::kExitRuntimeError;
+    metrics->push_back(std::move(*mode_metrics));
+  }
+  return 0;
+}
+
+// Writes summary.json and report.html (a report failure is printed, not fatal) and prints the
+// comparison table.
+void FinishRun(const swarm::config::Scenario& scenario, const std::string& out_dir,
+               const std::vector<nlohmann::ordered_json>& metrics, double wall_s,
+               Verbosity verbosity) {
+  const nlohmann::ordered_json summary = swarm::launcher::BuildSummary(
+      scenario.name(), scenario.seed(), scenario.duration_s(), wall_s, metrics);
+  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
+  if (const std::string error = swarm::launcher::WriteReport(out_dir, summary, scenario);
+      !error.empty()) {
+    std::fprintf(stderr, "swarm: report: %s\n", error.c_str());
+  }
+  std::printf("\n%s", swarm::launcher::FormatTable(summary).c_str());
+  if (verbosity != Verbosity::kQuiet) {
+    std::printf("\nresults in %s (report.html, summary.json, <mode>/recording.mcap, <mode>/errors.csv, "
+                "<mode>/map_robot_<id>.png); "
+                "%.1f s wall in all\n", out_dir.c_str(), wall_s);
+  }
 }
 
 int Run(int argc, char** argv) {
@@ -97,74 +183,26 @@ int Run(int argc, char** argv) {
   }
   const swarm::config::Scenario& scenario = *resolved.scenario;
   if (out_dir.empty()) out_dir = DefaultOutDir(scenario.name());
-  std::error_code fs_error;
-  fs::create_directories(out_dir, fs_error);
-  if (fs_error) {
-    std::fprintf(stderr, "swarm: %s: cannot create run folder: %s\n", out_dir.c_str(),
-                 fs_error.message().c_str());
-    return swarm::kExitRuntimeError;
-  }
-  const std::string scenario_file = fs::absolute(out_dir + "/scenario.pbtxt").string();
-  if (const std::string error = swarm::config::WriteScenario(scenario, scenario_file); !error.empty()) {
-    std::fprintf(stderr, "swarm: %s\n", error.c_str());
-    return swarm::kExitRuntimeError;
-  }
   const Verbosity verbosity =
       quiet ? Verbosity::kQuiet : (verbose ? Verbosity::kVerbose : Verbosity::kNormal);
-  if (verbosity != Verbosity::kQuiet) {
-    std::printf("swarm: scenario '%s', %d robots, %.0f s, seed %llu, run folder %s\n",
-                scenario.name().c_str(), scenario.robot_size(), scenario.duration_s(),
-                static_cast<unsigned long long>(scenario.seed()), out_dir.c_str());
-  }
+  const std::string scenario_file = StartRunFolder(scenario, out_dir, verbosity);
+  if (scenario_file.empty()) return swarm::kExitRuntimeError;
 
+  swarm::launcher::TrialOptions trial;  // what every mode's trial shares
+  trial.scenario_file = scenario_file;
+  trial.bin_dir = BinDir();
+  trial.dds_config = dds_config;
+  trial.verbosity = verbosity;
+  trial.record = !no_record;
+  trial.agent_binary = agent_binary;
+  trial.agent_wrapper = agent_wrapper;
   const auto start = std::chrono::steady_clock::now();
   std::vector<nlohmann::ordered_json> metrics;
-  for (const std::string& trial_mode : scenario.mode()) {
-    swarm::launcher::TrialOptions trial;
-    trial.scenario_file = scenario_file;
-    trial.mode = trial_mode;
-    trial.mode_dir = fs::absolute(out_dir + "/" + trial_mode).string();
-    trial.bin_dir = BinDir();
-    trial.run_id = "swarm-" + std::to_string(getpid()) + "-" + trial_mode;
-    trial.dds_config = dds_config;
-    trial.verbosity = verbosity;
-    trial.record = !no_record;
-    trial.agent_binary = agent_binary;
-    trial.agent_wrapper = agent_wrapper;
-    fs::create_directories(trial.mode_dir + "/logs", fs_error);
-    const auto result = swarm::launcher::RunTrial(scenario, trial);
-    if (result.exit_code != 0) {
-      std::fprintf(stderr, "swarm: %s\n", result.error.c_str());
-      return result.exit_code;
-    }
-    std::ifstream in(trial.mode_dir + "/metrics.json");
-    nlohmann::ordered_json mode_metrics = nlohmann::ordered_json::parse(in, nullptr, false);
-    if (mode_metrics.is_discarded()) {
-      std::fprintf(stderr, "swarm: %s/metrics.json missing or malformed\n", trial.mode_dir.c_str());
-      return swarm::kExitRuntimeError;
-    }
-    // The monitor's comms counters (greedy modes have peers to hear; others send nothing).
-    std::ifstream comms_in(trial.mode_dir + "/comms.json");
-    if (comms_in) {
-      nlohmann::ordered_json comms = nlohmann::ordered_json::parse(comms_in, nullptr, false);
-      if (!comms.is_discarded()) mode_metrics["comms"] = std::move(comms);
-    }
-    metrics.push_back(std::move(mode_metrics));
+  if (const int exit_code = RunModes(scenario, out_dir, trial, &metrics); exit_code != 0) {
+    return exit_code;
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::ordered_json summary = swarm::launcher::BuildSummary(
-      scenario.name(), scenario.seed(), scenario.duration_s(), wall_s, metrics);
-  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
-  if (const std::string error = swarm::launcher::WriteReport(out_dir, summary, scenario);
-      !error.empty()) {
-    std::fprintf(stderr, "swarm: report: %s\n", error.c_str());
-  }
-  std::printf("\n%s", swarm::launcher::FormatTable(summary).c_str());
-  if (verbosity != Verbosity::kQuiet) {
-    std::printf("\nresults in %s (report.html, summary.json, <mode>/recording.mcap, <mode>/errors.csv, "
-                "<mode>/map_robot_<id>.png); "
-                "%.1f s wall in all\n", out_dir.c_str(), wall_s);
-  }
+  FinishRun(scenario, out_dir, metrics, wall_s, verbosity);
   return swarm::kExitOk;
 }
 

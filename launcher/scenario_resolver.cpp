@@ -4,7 +4,7 @@
 #include <random>
 
 #include "common/config/scenario_loader.h"
-#include "world/core/arena.h"
+#include "world/arena_file.h"
 #include "world/core/random_streams.h"
 #include "world/core/ray_cast.h"
 
@@ -56,6 +56,61 @@ std::string AddGeneratedRobots(config::Scenario& s, int count, const world::Aren
   return "";
 }
 
+// The global link faults (each flag checked against its range, then applied) and the late
+// policy. "" or the first bad flag.
+std::string ApplyCommsOverrides(const ScenarioOverrides& overrides, config::Scenario& s) {
+  // The global link faults: each flag checked against its range, then applied.
+  config::LinkFaults& faults = *s.mutable_comms()->mutable_faults();
+  struct FaultFlag {
+    const std::optional<double>& value;
+    double max;
+    const char* what;
+    void (config::LinkFaults::*set)(double);
+  };
+  for (const FaultFlag& flag : {
+           FaultFlag{overrides.loss, 1.0, "--loss must be in [0, 1]", &config::LinkFaults::set_loss},
+           FaultFlag{overrides.latency_ms, 60000.0, "--latency-ms must be in [0, 60000]",
+                     &config::LinkFaults::set_latency_ms},
+           FaultFlag{overrides.jitter_ms, 60000.0, "--jitter-ms must be in [0, 60000]",
+                     &config::LinkFaults::set_jitter_ms},
+           FaultFlag{overrides.burst_length, 1e6, "--burst-length must be in [0, 1e6] messages",
+                     &config::LinkFaults::set_burst_length}}) {
+    if (!flag.value) continue;
+    if (!(*flag.value >= 0.0 && *flag.value <= flag.max)) {
+      return flag.what;
+    }
+    (faults.*flag.set)(*flag.value);
+  }
+  if (overrides.late_policy) {
+    const std::string& policy = *overrides.late_policy;
+    config::Comms& comms = *s.mutable_comms();
+    if (policy == "replay") {
+      comms.set_late_policy(config::Comms::REPLAY);
+    } else if (policy == "as-current") {
+      comms.set_late_policy(config::Comms::AS_CURRENT);
+    } else if (policy == "drop") {
+      comms.set_late_policy(config::Comms::DROP_LATE);
+    } else {
+      return "--late-policy '" + policy + "' unknown (replay, as-current, drop)";
+    }
+  }
+  return "";
+}
+
+// --robots: keeps the first N robots, or adds generated ones up to N. "" or an error line.
+std::string ApplyRobotCount(const ScenarioOverrides& overrides, const world::Arena& arena,
+                            config::Scenario& s) {
+  if (overrides.robots) {
+    const int count = *overrides.robots;
+    if (count < 1 || count > 100) {
+      return "--robots must be in 1..100 (got " + std::to_string(count) + ")";
+    }
+    while (s.robot_size() > count) s.mutable_robot()->RemoveLast();
+    return AddGeneratedRobots(s, count, arena);
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ShippedScenarioDirectory() {
@@ -86,7 +141,7 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
   }
   config::Scenario s = std::move(*loaded.scenario);
   const std::string arena_path = config::ArenaPath(s, loaded.directory);
-  const world::ArenaParseResult arena = world::LoadArenaCsv(arena_path);
+  const world::ArenaParseResult arena = world::LoadScenarioArena(s, result.source_path);
   if (!arena.arena) {
     result.error = arena.error;
     return result;
@@ -122,54 +177,13 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     }
     s.mutable_timing()->set_rate(*overrides.rate);
   }
-  // The global link faults: each flag checked against its range, then applied.
-  config::LinkFaults& faults = *s.mutable_comms()->mutable_faults();
-  struct FaultFlag {
-    const std::optional<double>& value;
-    double max;
-    const char* what;
-    void (config::LinkFaults::*set)(double);
-  };
-  for (const FaultFlag& flag : {
-           FaultFlag{overrides.loss, 1.0, "--loss must be in [0, 1]", &config::LinkFaults::set_loss},
-           FaultFlag{overrides.latency_ms, 60000.0, "--latency-ms must be in [0, 60000]",
-                     &config::LinkFaults::set_latency_ms},
-           FaultFlag{overrides.jitter_ms, 60000.0, "--jitter-ms must be in [0, 60000]",
-                     &config::LinkFaults::set_jitter_ms},
-           FaultFlag{overrides.burst_length, 1e6, "--burst-length must be in [0, 1e6] messages",
-                     &config::LinkFaults::set_burst_length}}) {
-    if (!flag.value) continue;
-    if (!(*flag.value >= 0.0 && *flag.value <= flag.max)) {
-      result.error = flag.what;
-      return result;
-    }
-    (faults.*flag.set)(*flag.value);
+  if (std::string error = ApplyCommsOverrides(overrides, s); !error.empty()) {
+    result.error = error;
+    return result;
   }
-  if (overrides.late_policy) {
-    const std::string& policy = *overrides.late_policy;
-    config::Comms& comms = *s.mutable_comms();
-    if (policy == "replay") {
-      comms.set_late_policy(config::Comms::REPLAY);
-    } else if (policy == "as-current") {
-      comms.set_late_policy(config::Comms::AS_CURRENT);
-    } else if (policy == "drop") {
-      comms.set_late_policy(config::Comms::DROP_LATE);
-    } else {
-      result.error = "--late-policy '" + policy + "' unknown (replay, as-current, drop)";
-      return result;
-    }
-  }
-  if (overrides.robots) {
-    const int count = *overrides.robots;
-    if (count < 1 || count > 100) {
-      result.error = "--robots must be in 1..100 (got " + std::to_string(count) + ")";
-      return result;
-    }
-    while (s.robot_size() > count) s.mutable_robot()->RemoveLast();
-    if (const std::string error = AddGeneratedRobots(s, count, *arena.arena); !error.empty()) {
-      result.error = error;
-      return result;
-    }
+  if (std::string error = ApplyRobotCount(overrides, *arena.arena, s); !error.empty()) {
+    result.error = error;
+    return result;
   }
   result.scenario = std::move(s);
   return result;

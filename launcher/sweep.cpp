@@ -74,6 +74,21 @@ SweepResult ReadResult(const SweepOptions& options, const SweepCell& cell) {
   return result;
 }
 
+// Reads every cell's summary and writes sweep.csv, sweep.md and sweep.svg; prints the table.
+// False (the error printed) when the outputs cannot be written.
+bool CollectResults(const SweepOptions& options, const std::vector<SweepCell>& cells) {
+  std::vector<SweepResult> results;
+  for (const SweepCell& cell : cells) results.push_back(ReadResult(options, cell));
+  if (const std::string write_error = WriteSweepOutputs(options.out_dir, results);
+      !write_error.empty()) {
+    std::fprintf(stderr, "swarm sweep: %s\n", write_error.c_str());
+    return false;
+  }
+  std::printf("%s\nswarm sweep: %s/sweep.csv, sweep.md, sweep.svg\n",
+              FormatSweepMarkdown(results).c_str(), options.out_dir.c_str());
+  return true;
+}
+
 }  // namespace
 
 std::vector<SweepCell> DefaultSweepCells(const std::string& mode) {
@@ -177,15 +192,7 @@ int RunSweep(const SweepOptions& options, const std::vector<SweepCell>& cells) {
     }
   }
   if (tty) std::printf("\n");
-  std::vector<SweepResult> results;
-  for (const SweepCell& cell : cells) results.push_back(ReadResult(options, cell));
-  if (const std::string write_error = WriteSweepOutputs(options.out_dir, results);
-      !write_error.empty()) {
-    std::fprintf(stderr, "swarm sweep: %s\n", write_error.c_str());
-    return kExitRuntimeError;
-  }
-  std::printf("%s\nswarm sweep: %s/sweep.csv, sweep.md, sweep.svg\n",
-              FormatSweepMarkdown(results).c_str(), options.out_dir.c_str());
+  if (!CollectResults(options, cells)) return kExitRuntimeError;
   return failed == 0 ? kExitOk : kExitRuntimeError;
 }
 

@@ -91,6 +91,15 @@ std::string DescribeExits(const std::vector<ChildExit>& exits) {
   return text.str();
 }
 
+// The wall time a trial may take, bounded whatever happens: lockstep may run at any speed,
+// real time at its rate.
+double TrialTimeLimit_s(const config::Scenario& scenario) {
+  const bool realtime = scenario.timing().pacing() == config::Timing::REALTIME;
+  const double expected_s = realtime ? scenario.duration_s() / scenario.timing().rate() : 0.0;
+  return scenario.timing().startup_timeout_s() + 60.0 + expected_s * 1.5 +
+         (realtime ? 0.0 : scenario.duration_s() * 0.5);
+}
+
 }  // namespace
 
 TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& options) {
@@ -130,11 +139,7 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
     }
   }
 
-  // Bounded whatever happens: lockstep may run at any speed, real time at its rate.
-  const bool realtime = scenario.timing().pacing() == config::Timing::REALTIME;
-  const double expected_s = realtime ? scenario.duration_s() / scenario.timing().rate() : 0.0;
-  const double limit_s = scenario.timing().startup_timeout_s() + 60.0 + expected_s * 1.5 +
-                         (realtime ? 0.0 : scenario.duration_s() * 0.5);
+  const double limit_s = TrialTimeLimit_s(scenario);
   ProgressView progress(options.mode, options.verbosity);
   std::vector<ChildExit> exits;
   auto world_done_at = Clock::time_point::max();

@@ -48,12 +48,13 @@ add_library(swarm_recording_proto STATIC ${proto_sources} ${proto_out}/pose_erro
 target_include_directories(swarm_recording_proto SYSTEM PUBLIC ${proto_out})
 target_link_libraries(swarm_recording_proto PUBLIC protobuf::libprotobuf)
 
-# The MCAP recorder: DDS samples in, Foxglove messages out (recorder.h).
+# The MCAP recorder: the monitor's own sample types in (core/samples.h), Foxglove messages out
+# (recorder.h). It does not see the wire format: the monitor converts at its DDS boundary.
 add_library(swarm_monitor_recorder STATIC recorder.cpp)
 target_include_directories(swarm_monitor_recorder PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_monitor_recorder PUBLIC swarm_monitor_core swarm_msgs
+target_link_libraries(swarm_monitor_recorder PUBLIC swarm_monitor_core
                       PRIVATE swarm_recording_proto swarm_mcap swarm_warnings)
 
-add_executable(monitor main.cpp monitor_node.cpp)
+add_executable(monitor main.cpp monitor_node.cpp sample_adapters.cpp)
 target_link_libraries(monitor PRIVATE swarm_monitor_outputs swarm_monitor_recorder swarm_dds
-                      swarm_config swarm_world_core swarm_process spdlog::spdlog swarm_warnings)
+                      swarm_config swarm_world_files swarm_process spdlog::spdlog swarm_warnings)

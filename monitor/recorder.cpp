@@ -99,40 +99,39 @@ class Recorder::Impl {
     return {};
   }
 
-  void OnTruth(const swarm_msg_GroundTruth& t) {
+  void OnTruth(const TruthSample& t) {
     std::map<int64_t, Truth>& recent = recent_truth_[t.robot_id];
-    recent[t.step] = {t.x_m, t.y_m, t.theta_rad};
+    recent[t.step] = {t.pose[kX], t.pose[kY], t.pose[kTheta]};
     while (recent.size() > kRecentTruthSteps) recent.erase(recent.begin());
     if (t.robot_id == options_.scan_robot_id) FlushScans();
     if (!tracker_->IsSampled(t.step)) return;
     foxglove::SceneUpdate update;
     foxglove::SceneEntity* entity = Entity(&update, t.robot_id, "truth", StampNs(t.stamp_s));
     auto* body = entity->add_cylinders();
-    SetPose(body->mutable_pose(), t.x_m, t.y_m, t.theta_rad);
+    SetPose(body->mutable_pose(), t.pose[kX], t.pose[kY], t.pose[kTheta]);
     body->mutable_size()->set_x(2 * kRobotRadius_m);
     body->mutable_size()->set_y(2 * kRobotRadius_m);
     body->mutable_size()->set_z(0.05);
     body->set_bottom_scale(1.0);
     body->set_top_scale(1.0);
     SetColor(body->mutable_color(), 0.2, 0.7, 0.3, 0.8);
-    AddArrow(entity, t.x_m, t.y_m, t.theta_rad, 0.1, 0.8, 0.2);
+    AddArrow(entity, t.pose[kX], t.pose[kY], t.pose[kTheta], 0.1, 0.8, 0.2);
     Put(RobotChannel(t.robot_id, "truth", scene_schema_), StampNs(t.stamp_s), update);
   }
 
-  void OnEstimate(const swarm_msg_PoseEstimate& e) {
+  void OnEstimate(const EstimateSample& e) {
     if (!tracker_->IsSampled(e.step)) return;
     foxglove::SceneUpdate update;
     foxglove::SceneEntity* entity = Entity(&update, e.robot_id, "estimate", StampNs(e.stamp_s));
-    AddArrow(entity, e.x_m, e.y_m, e.theta_rad, 0.2, 0.4, 1.0);
+    AddArrow(entity, e.pose[kX], e.pose[kY], e.pose[kTheta], 0.2, 0.4, 1.0);
     // Covariance ellipse of (x, y): semi-axes along the eigenvectors, sqrt(eigenvalue) * k.
-    Eigen::Matrix2d position_covariance;
-    position_covariance << e.covariance[0], e.covariance[1], e.covariance[3], e.covariance[4];
+    const Eigen::Matrix2d position_covariance = e.covariance.topLeftCorner<2, 2>();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(position_covariance);
     if (solver.info() == Eigen::Success && position_covariance.allFinite()) {
       const Eigen::Vector2d values = solver.eigenvalues().cwiseMax(0.0);  // ascending
       const Eigen::Vector2d major = solver.eigenvectors().col(1);
       auto* ellipse = entity->add_cylinders();
-      SetPose(ellipse->mutable_pose(), e.x_m, e.y_m, std::atan2(major.y(), major.x()));
+      SetPose(ellipse->mutable_pose(), e.pose[kX], e.pose[kY], std::atan2(major.y(), major.x()));
       ellipse->mutable_size()->set_x(std::max(2e-3, 2 * kEllipseScale * std::sqrt(values(1))));
       ellipse->mutable_size()->set_y(std::max(2e-3, 2 * kEllipseScale * std::sqrt(values(0))));
       ellipse->mutable_size()->set_z(0.01);
@@ -143,14 +142,14 @@ class Recorder::Impl {
     Put(RobotChannel(e.robot_id, "estimate", scene_schema_), StampNs(e.stamp_s), update);
   }
 
-  void OnMap(const swarm_msg_OccupancyMap& m) {
+  void OnMap(const MapSample& m) {
     const size_t cells = static_cast<size_t>(m.width_cells) * static_cast<size_t>(m.height_cells);
-    if (m.width_cells <= 0 || m.height_cells <= 0 || m.confidence._length != cells) return;
+    if (m.width_cells <= 0 || m.height_cells <= 0 || m.confidence.size() != cells) return;
     const uint64_t stamp = StampNs(static_cast<double>(m.step) * options_.step_s);
     foxglove::Grid grid;
     SetTime(grid.mutable_timestamp(), stamp);
     grid.set_frame_id("world");
-    SetPose(grid.mutable_pose(), m.origin_x_m, m.origin_y_m, 0.0);
+    SetPose(grid.mutable_pose(), m.origin_m.x(), m.origin_m.y(), 0.0);
     grid.set_column_count(static_cast<uint32_t>(m.width_cells));
     grid.mutable_cell_size()->set_x(m.resolution_m);
     grid.mutable_cell_size()->set_y(m.resolution_m);
@@ -160,7 +159,7 @@ class Recorder::Impl {
     field->set_name("confidence");
     field->set_offset(0);
     field->set_type(foxglove::PackedElementField::UINT8);
-    grid.set_data(m.confidence._buffer, cells);  // row 0 = lowest y, as Grid expects
+    grid.set_data(m.confidence.data(), cells);  // row 0 = lowest y, as Grid expects
     const double map_s = static_cast<double>(m.step) * options_.step_s;
     const auto last = last_map_s_.find(m.robot_id);
     if (last == last_map_s_.end() || map_s - last->second >= options_.map_period_s) {
@@ -172,27 +171,27 @@ class Recorder::Impl {
     }
   }
 
-  void OnSensorFrame(const swarm_msg_SensorFrame& f) {
+  void OnSensorFrame(const SensorSample& f) {
     if (f.robot_id != options_.scan_robot_id) return;
-    if (f.has_peer_fix) pending_fixes_.push_back(PendingFix{f.step, f.stamp_s, f.peer_fix_x_m,
-                                                            f.peer_fix_y_m, f.peer_fix_sigma_m});
+    if (f.peer_fix) {
+      pending_fixes_.push_back(PendingFix{f.step, f.stamp_s, f.peer_fix->position_m.x(),
+                                          f.peer_fix->position_m.y(), f.peer_fix->sigma_m});
+    }
     if (tracker_->IsSampled(f.step)) {
       foxglove::LaserScan scan;
       SetTime(scan.mutable_timestamp(), StampNs(f.stamp_s));
       scan.set_frame_id("world");
-      const double count = static_cast<double>(f.lidar_ranges_m._length);
+      const double count = static_cast<double>(f.lidar_ranges_m.size());
       scan.set_start_angle(f.lidar_angle_min_rad);
       scan.set_end_angle(f.lidar_angle_min_rad +
                          f.lidar_angle_increment_rad * std::max(0.0, count - 1.0));
-      for (uint32_t i = 0; i < f.lidar_ranges_m._length; ++i) {
-        scan.add_ranges(f.lidar_ranges_m._buffer[i]);
-      }
+      for (const float range : f.lidar_ranges_m) scan.add_ranges(range);
       pending_scans_[f.step] = {f.stamp_s, std::move(scan)};
     }
     FlushScans();
   }
 
-  void OnPeerDetection(const swarm_msg_PeerDetection& d) {
+  void OnPeerDetection(const DetectionSample& d) {
     if (!tracker_->IsSampled(d.step) || !std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad)) {
       return;
     }
@@ -442,11 +441,11 @@ std::unique_ptr<Recorder> Recorder::Open(const RecorderOptions& options,
 
 Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Recorder::~Recorder() = default;
-void Recorder::OnTruth(const swarm_msg_GroundTruth& truth) { impl_->OnTruth(truth); }
-void Recorder::OnEstimate(const swarm_msg_PoseEstimate& estimate) { impl_->OnEstimate(estimate); }
-void Recorder::OnMap(const swarm_msg_OccupancyMap& map) { impl_->OnMap(map); }
-void Recorder::OnSensorFrame(const swarm_msg_SensorFrame& frame) { impl_->OnSensorFrame(frame); }
-void Recorder::OnPeerDetection(const swarm_msg_PeerDetection& detection) {
+void Recorder::OnTruth(const TruthSample& truth) { impl_->OnTruth(truth); }
+void Recorder::OnEstimate(const EstimateSample& estimate) { impl_->OnEstimate(estimate); }
+void Recorder::OnMap(const MapSample& map) { impl_->OnMap(map); }
+void Recorder::OnSensorFrame(const SensorSample& frame) { impl_->OnSensorFrame(frame); }
+void Recorder::OnPeerDetection(const DetectionSample& detection) {
   impl_->OnPeerDetection(detection);
 }
 void Recorder::OnErrorRows(const std::vector<ErrorRow>& rows) { impl_->OnErrorRows(rows); }

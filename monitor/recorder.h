@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "monitor/core/error_tracker.h"
-#include "swarm_topics.h"
+#include "monitor/core/samples.h"
 
 namespace swarm::monitor {
 
@@ -52,11 +52,14 @@ class Recorder {
                                         std::string* error);
   ~Recorder();
 
-  void OnTruth(const swarm_msg_GroundTruth& truth);
-  void OnEstimate(const swarm_msg_PoseEstimate& estimate);
-  void OnMap(const swarm_msg_OccupancyMap& map);
-  void OnSensorFrame(const swarm_msg_SensorFrame& frame);
-  void OnPeerDetection(const swarm_msg_PeerDetection& detection);
+  void OnTruth(const TruthSample& truth);
+  void OnEstimate(const EstimateSample& estimate);
+  // A map whose cell count is not width x height is not recorded.
+  void OnMap(const MapSample& map);
+  // Frames of robots other than scan_robot_id are ignored.
+  void OnSensorFrame(const SensorSample& frame);
+  // Detections with a range or bearing that is not finite are not drawn.
+  void OnPeerDetection(const DetectionSample& detection);
   // Records the rows of `rows` (the tracker's growing log) not recorded yet.
   void OnErrorRows(const std::vector<ErrorRow>& rows);
   // Writes the summary and closes the file. Returns "" or an error line.

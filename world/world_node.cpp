@@ -15,7 +15,7 @@
 #include "common/dds/waitset.h"
 #include "common/process/exit_codes.h"
 #include "common/process/stop_signal.h"
-#include "world/core/arena.h"
+#include "world/arena_file.h"
 #include "world/core/world_sim.h"
 #include "world/scenario_options.h"
 
@@ -191,6 +191,77 @@ void AwaitStep(WorldIo& io, std::map<int, AgentLiveness>& agents, int64_t step,
   }
 }
 
+// Publishes every step's frames and truths until the trial's end or a stop; returns the last
+// step published. Lockstep waits for every live agent's report of a step before the next;
+// otherwise steps are paced at timing.rate times real time. The next step does not depend on
+// the agents (the autopilot drives on the world's own data), so it is computed while they work
+// on this one; it is published only after.
+int64_t RunSteps(WorldIo& io, WorldSim& sim, std::map<int, AgentLiveness>& agents,
+                 const config::Scenario& scenario, const WorldOptions& world_options,
+                 bool progress, Clock::time_point wall_start) {
+  const bool lockstep = scenario.timing().pacing() == config::Timing::LOCKSTEP;
+  const double step_s = world_options.step_s;
+  const auto total_steps = static_cast<int64_t>(std::llround(scenario.duration_s() / step_s));
+  auto next_progress = wall_start;
+  std::vector<SensorFrame> frames = sim.initial_frames();
+  int monitors_ignored = 0;
+
+  std::vector<Pose2> truths = sim.true_poses();
+  int64_t published_step = 0;
+  for (int64_t step = 0;; ++step) {
+    published_step = step;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      Publish(io, frames[i], world_options.lidar, truths[i]);
+    }
+    const bool last = step >= total_steps;
+    std::vector<SensorFrame> next_frames;
+    if (!last) next_frames = sim.Step();
+    if (lockstep) {
+      AwaitStep(io, agents, step, scenario.timing().stall_timeout_s());
+    } else {
+      const auto due = wall_start + Seconds(static_cast<double>(step + 1) * step_s /
+                                            scenario.timing().rate());
+      std::this_thread::sleep_until(due);
+      DrainReports(io, agents, &monitors_ignored);
+    }
+    if (progress && Clock::now() >= next_progress) {
+      std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(step) * step_s, scenario.duration_s(),
+                  Seconds(Clock::now() - wall_start).count());
+      std::fflush(stdout);
+      next_progress += std::chrono::milliseconds(500);
+    }
+    if (StopRequested() || last) break;
+    frames = std::move(next_frames);
+    truths = sim.true_poses();
+  }
+  return published_step;
+}
+
+// Says goodbye (finished, or failed when `interrupted`), waits briefly for the last samples to be
+// acknowledged and logs the run's pace.
+void Finish(WorldIo& io, const std::map<int, AgentLiveness>& agents,
+            const config::Scenario& scenario, double step_s, int64_t published_step,
+            bool interrupted, bool progress, Clock::time_point wall_start) {
+  dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
+                     interrupted ? swarm_msg_STATE_FAILED : swarm_msg_STATE_FINISHED, published_step,
+                     static_cast<double>(published_step) * step_s, scenario.duration_s());
+  for (const auto& [id, writer] : io.frames) writer->WaitForAcks(std::chrono::seconds(5));
+  io.truths.WaitForAcks(std::chrono::seconds(5));
+  io.status.WaitForAcks(std::chrono::seconds(2));
+  const double wall_s = Seconds(Clock::now() - wall_start).count();
+  if (progress) {
+    std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,
+                scenario.duration_s(), wall_s);
+  }
+  int alive = 0;
+  for (const auto& [id, agent] : agents) alive += agent.alive ? 1 : 0;
+  spdlog::info("world: {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time), {} of "
+               "{} agents alive at the end",
+               published_step, static_cast<double>(published_step) * step_s, wall_s,
+               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9), alive,
+               agents.size());
+}
+
 }  // namespace
 
 int RunWorldNode(const WorldNodeOptions& options) {
@@ -200,7 +271,7 @@ int RunWorldNode(const WorldNodeOptions& options) {
     return kExitBadInput;
   }
   const config::Scenario& scenario = *loaded.scenario;
-  const ArenaParseResult arena = LoadArenaCsv(config::ArenaPath(scenario, loaded.directory));
+  const ArenaParseResult arena = LoadScenarioArena(scenario, options.scenario_path);
   if (!arena.arena) {
     spdlog::error("{}", arena.error);
     return kExitBadInput;
@@ -228,64 +299,12 @@ int RunWorldNode(const WorldNodeOptions& options) {
     return StopRequested() ? kExitInterrupted : kExitTimeout;
   }
 
-  const bool lockstep = scenario.timing().pacing() == config::Timing::LOCKSTEP;
-  const double step_s = world_options.step_s;
-  const auto total_steps = static_cast<int64_t>(std::llround(scenario.duration_s() / step_s));
   const auto wall_start = Clock::now();
-  auto next_progress = wall_start;
-  std::vector<SensorFrame> frames = sim.initial_frames();
-  int monitors_ignored = 0;
-
-  std::vector<Pose2> truths = sim.true_poses();
-  int64_t published_step = 0;
-  for (int64_t step = 0;; ++step) {
-    published_step = step;
-    for (size_t i = 0; i < frames.size(); ++i) {
-      Publish(io, frames[i], world_options.lidar, truths[i]);
-    }
-    // The next step does not depend on the agents (the autopilot drives on the world's own
-    // data), so it is computed while they work on this one; it is published only after.
-    const bool last = step >= total_steps;
-    std::vector<SensorFrame> next_frames;
-    if (!last) next_frames = sim.Step();
-    if (lockstep) {
-      AwaitStep(io, agents, step, scenario.timing().stall_timeout_s());
-    } else {
-      const auto due = wall_start + Seconds(static_cast<double>(step + 1) * step_s /
-                                            scenario.timing().rate());
-      std::this_thread::sleep_until(due);
-      DrainReports(io, agents, &monitors_ignored);
-    }
-    if (options.progress && Clock::now() >= next_progress) {
-      std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(step) * step_s, scenario.duration_s(),
-                  Seconds(Clock::now() - wall_start).count());
-      std::fflush(stdout);
-      next_progress += std::chrono::milliseconds(500);
-    }
-    if (StopRequested() || last) break;
-    frames = std::move(next_frames);
-    truths = sim.true_poses();
-  }
-
+  const int64_t published_step =
+      RunSteps(io, sim, agents, scenario, world_options, options.progress, wall_start);
   const bool interrupted = StopRequested();
-  dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
-                     interrupted ? swarm_msg_STATE_FAILED : swarm_msg_STATE_FINISHED, published_step,
-                     static_cast<double>(published_step) * step_s, scenario.duration_s());
-  for (const auto& [id, writer] : io.frames) writer->WaitForAcks(std::chrono::seconds(5));
-  io.truths.WaitForAcks(std::chrono::seconds(5));
-  io.status.WaitForAcks(std::chrono::seconds(2));
-  const double wall_s = Seconds(Clock::now() - wall_start).count();
-  if (options.progress) {
-    std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,
-                scenario.duration_s(), wall_s);
-  }
-  int alive = 0;
-  for (const auto& [id, agent] : agents) alive += agent.alive ? 1 : 0;
-  spdlog::info("world: {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time), {} of "
-               "{} agents alive at the end",
-               published_step, static_cast<double>(published_step) * step_s, wall_s,
-               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9), alive,
-               agents.size());
+  Finish(io, agents, scenario, world_options.step_s, published_step, interrupted, options.progress,
+         wall_start);
   return interrupted ? kExitInterrupted : kExitOk;
 }
 

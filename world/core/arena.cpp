@@ -3,7 +3,6 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -260,18 +259,6 @@ class Parser {
 
 ArenaParseResult ParseArenaCsv(std::istream& in, const std::string& name) {
   return Parser(name).Run(in);
-}
-
-ArenaParseResult LoadArenaCsv(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    ArenaParseResult result;
-    result.error = path +
-                   ": cannot open arena file (check the path; relative paths start at the "
-                   "working directory)";
-    return result;
-  }
-  return ParseArenaCsv(file, path);
 }
 
 }  // namespace swarm::world

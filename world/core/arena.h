@@ -52,9 +52,6 @@ struct ArenaParseResult {
 // the boundary by their thickness); boxes and starts must lie inside. `name` only labels errors.
 ArenaParseResult ParseArenaCsv(std::istream& in, const std::string& name);
 
-// Reads and parses the file at `path`; a missing file gives "<path>: cannot open arena file ...".
-ArenaParseResult LoadArenaCsv(const std::string& path);
-
 inline constexpr double kWallBoundsSlack_m = 0.02;
 
 }  // namespace swarm::world

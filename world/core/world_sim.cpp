@@ -54,11 +54,8 @@ std::string Describe(const Pose2& pose) {
   return out.str();
 }
 
-}  // namespace
-
-std::string ValidateWorldOptions(const WorldOptions& options, const Arena& arena,
-                                 const std::vector<RobotSpec>& robots) {
-  Checker check;
+// The numeric options, field by field; the first failure is kept in `check`.
+void CheckOptionRanges(const WorldOptions& options, Checker& check) {
   check.Positive("step_s", options.step_s);
   check.Positive("geometry.wheel_radius_m", options.geometry.wheel_radius_m);
   check.Positive("geometry.wheel_base_m", options.geometry.wheel_base_m);
@@ -99,8 +96,12 @@ std::string ValidateWorldOptions(const WorldOptions& options, const Arena& arena
   check.NonNegative("autopilot.jitter_rad_s", pilot.jitter_rad_s);
   check.NonNegative("autopilot.min_valid_range_m", pilot.min_valid_range_m);
   check.Positive("autopilot.no_return_distance_m", pilot.no_return_distance_m);
-  if (check.failed()) return check.error();
+}
 
+// Each robot: a valid unique id, a finite start inside the arena, clear of the walls and of
+// the robots before it. "" or the first problem.
+std::string ValidateRobots(const WorldOptions& options, const Arena& arena,
+                           const std::vector<RobotSpec>& robots) {
   if (robots.empty()) return "robots: empty (give at least one robot)";
   const std::vector<Segment> segments = arena.AllSegments();
   const double radius = options.robot_radius_m;
@@ -139,6 +140,16 @@ std::string ValidateWorldOptions(const WorldOptions& options, const Arena& arena
     }
   }
   return "";
+}
+
+}  // namespace
+
+std::string ValidateWorldOptions(const WorldOptions& options, const Arena& arena,
+                                 const std::vector<RobotSpec>& robots) {
+  Checker check;
+  CheckOptionRanges(options, check);
+  if (check.failed()) return check.error();
+  return ValidateRobots(options, arena, robots);
 }
 
 WorldSim::WorldSim(Arena arena, std::vector<RobotSpec> robots, WorldOptions options)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -16,7 +17,8 @@ ArenaParseResult Parse(const std::string& text) {
 }
 
 TEST(ArenaCsv, ParsesThePaperArena) {
-  const ArenaParseResult result = LoadArenaCsv(SWARM_PAPER_ARENA_CSV);
+  std::ifstream file(SWARM_PAPER_ARENA_CSV);
+  const ArenaParseResult result = ParseArenaCsv(file, SWARM_PAPER_ARENA_CSV);
   ASSERT_TRUE(result.arena.has_value()) << result.error;
   EXPECT_EQ(result.error, "");
   const Arena& arena = *result.arena;
@@ -132,13 +134,6 @@ TEST(ArenaCsv, EachMalformedInputGivesOneLineWithFileAndLine) {
     EXPECT_FALSE(result.arena.has_value());
     EXPECT_EQ(result.error, c.error);
   }
-}
-
-TEST(ArenaCsv, MissingFileNamesThePath) {
-  const ArenaParseResult result = LoadArenaCsv("/nonexistent/arena.csv");
-  EXPECT_FALSE(result.arena.has_value());
-  EXPECT_EQ(result.error.rfind("/nonexistent/arena.csv: cannot open arena file", 0), 0u)
-      << result.error;
 }
 
 // Garbage must give either an arena or one error line naming the input: never a crash.

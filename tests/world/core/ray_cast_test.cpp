@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -104,7 +105,8 @@ constexpr int kRepeats = 200;
 constexpr int kRepeats = 5;
 #endif
 TEST(CastRay, ThreeFullScansOfThePaperArenaAreFast) {
-  const ArenaParseResult parsed = LoadArenaCsv(SWARM_PAPER_ARENA_CSV);
+  std::ifstream file(SWARM_PAPER_ARENA_CSV);
+  const ArenaParseResult parsed = ParseArenaCsv(file, SWARM_PAPER_ARENA_CSV);
   ASSERT_TRUE(parsed.arena.has_value()) << parsed.error;
   const std::vector<Segment> segments = parsed.arena->AllSegments();
   ASSERT_EQ(segments.size(), 40u);

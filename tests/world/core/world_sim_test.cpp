@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -231,7 +232,8 @@ std::vector<RobotSpec> PaperRobots(const Arena& arena) {
 }
 
 Arena PaperArena() {
-  ArenaParseResult parsed = LoadArenaCsv(SWARM_PAPER_ARENA_CSV);
+  std::ifstream file(SWARM_PAPER_ARENA_CSV);
+  ArenaParseResult parsed = ParseArenaCsv(file, SWARM_PAPER_ARENA_CSV);
   if (!parsed.arena) throw std::runtime_error(parsed.error);
   return std::move(*parsed.arena);
 }
