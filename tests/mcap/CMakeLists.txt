@@ -56,4 +56,4 @@ else()
            "chromium not found: run scripts/install-deps.sh" COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 set_tests_properties(report_chromium PROPERTIES FIXTURES_REQUIRED mcap_run LABELS report
-                     TIMEOUT 180)
+                     TIMEOUT 360)

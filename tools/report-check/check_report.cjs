@@ -1,7 +1,9 @@
 #!/usr/bin/env node
 // Opens RUN_DIR/report.html in headless Chromium (Debian's `chromium`) and checks that the page
 // logs no console error, needs no network, shows the error plot with exactly one series per
-// mode of RUN_DIR/summary.json and the maps; then saves a screenshot as RUN_DIR/report.png.
+// mode of RUN_DIR/summary.json on a logarithmic axis where every mode's line stands clear of the
+// floor, one trajectory plot per mode with the walls and the truth and estimate of every robot,
+// and the maps; then saves a screenshot as RUN_DIR/report.png.
 // Usage: check_report.cjs RUN_DIR [--chromium PATH]. Exit 0 pass, 1 fail, 64 usage.
 "use strict";
 const { spawnSync } = require("node:child_process");
@@ -9,7 +11,77 @@ const fs = require("node:fs");
 const os = require("node:os");
 const path = require("node:path");
 
-const kTimeoutMs = 60000; // per Chromium invocation; the run is killed past it
+// Per Chromium invocation; the run is killed past it. A loaded 2-core machine took 107 s to
+// dump the DOM of a 40 s paper run's page (7 MB, mostly the maps), an idle one a few seconds.
+const kTimeoutMs = 150000;
+// A readable error line: its median sits at least this fraction of the plot's height above the
+// x axis (on one linear axis a centimetre line under a metre line sits at about 1 %).
+const kMinMedianHeight = 0.05;
+
+function pointList(text) {
+  return text.trim().split(/\s+/).filter((p) => p.length > 0).map((p) => p.split(",").map(Number));
+}
+
+function median(values) {
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted.length === 0 ? NaN : sorted[Math.floor(sorted.length / 2)];
+}
+
+// The visible error plot: a log y axis (data-y-scale), one readable series per mode.
+function checkErrorPlot(plot, modes, failures) {
+  if (!/data-y-scale="log"/.test(plot[1])) failures.push("the error plot's axis is not logarithmic");
+  const frame = plot[2].match(/<rect class="frame" x="([^"]+)" y="([^"]+)" width="([^"]+)" height="([^"]+)"/);
+  if (!frame) failures.push("the error plot has no frame");
+  const series = [...plot[2].matchAll(/<polyline class="series" data-mode="([^"]+)"[^>]*points="([^"]*)"/g)];
+  const seriesModes = series.map((s) => s[1]).sort();
+  if (JSON.stringify(seriesModes) !== JSON.stringify([...modes].sort())) {
+    failures.push(`plot series ${seriesModes.join(",")} but modes ${modes.join(",")}`);
+  }
+  for (const s of series) {
+    const points = pointList(s[2]);
+    if (points.length < 2) {
+      failures.push(`series ${s[1]} has no line`);
+      continue;
+    }
+    if (!frame) continue;
+    const bottom = Number(frame[2]) + Number(frame[4]);
+    const height = (bottom - median(points.map((p) => p[1]))) / Number(frame[4]);
+    if (!(height >= kMinMedianHeight)) {
+      failures.push(`series ${s[1]} lies flat on the axis (median at ${(100 * height).toFixed(1)} % of the height)`);
+    }
+  }
+}
+
+// One trajectory plot per mode: walls, and a truth and an estimate track of every robot.
+function checkTrajectories(html, summary, failures) {
+  let tracks = 0;
+  for (const mode of Object.keys(summary.modes)) {
+    const escaped = mode.replace(/[.*+?^${}()|[\]\\]/g, "\\$&");
+    const plot = html.match(new RegExp(`<svg class="trajectories" data-mode="${escaped}"[^>]*>([\\s\\S]*?)</svg>`));
+    if (!plot) {
+      failures.push(`no trajectory plot of mode ${mode}`);
+      continue;
+    }
+    if (!/<g class="walls"[^>]*><line /.test(plot[1])) failures.push(`trajectories of ${mode}: no walls`);
+    for (const robot of Object.keys(summary.modes[mode].robots)) {
+      const track = (kind) => {
+        const m = plot[1].match(new RegExp(`<polyline class="track" data-robot="${robot}" data-kind="${kind}"[^>]*points="([^"]*)"`));
+        return m ? m[1] : null;
+      };
+      const truth = track("truth");
+      const estimate = track("estimate");
+      for (const [kind, points] of [["truth", truth], ["estimate", estimate]]) {
+        if (points === null || pointList(points).length < 2) {
+          failures.push(`trajectories of ${mode}: robot ${robot} has no ${kind} track`);
+        } else {
+          tracks++;
+        }
+      }
+      if (truth !== null && truth === estimate) failures.push(`trajectories of ${mode}: robot ${robot}'s estimate is its truth`);
+    }
+  }
+  return tracks;
+}
 
 function chromium(binary, profile, extra, url) {
   const args = [
@@ -61,16 +133,8 @@ function main() {
     const visible = plots.filter((p) => !/display:\s*none/.test(p[1]));
     if (plots.length === 0) failures.push("no error plot in the page");
     if (visible.length !== 1) failures.push(`${visible.length} plots visible, expected 1`);
-    for (const plot of visible) {
-      const series = [...plot[2].matchAll(/<polyline class="series" data-mode="([^"]+)"[^>]*points="([^"]*)"/g)];
-      const seriesModes = series.map((s) => s[1]).sort();
-      if (JSON.stringify(seriesModes) !== JSON.stringify([...modes].sort())) {
-        failures.push(`plot series ${seriesModes.join(",")} but modes ${modes.join(",")}`);
-      }
-      for (const s of series) {
-        if (s[2].trim().split(/\s+/).length < 2) failures.push(`series ${s[1]} has no line`);
-      }
-    }
+    for (const plot of visible) checkErrorPlot(plot, modes, failures);
+    const tracks = checkTrajectories(dom.stdout, summary, failures);
     const maps = (dom.stdout.match(/<img [^>]*src="data:image\/png;base64,/g) || []).length;
     if (maps < modes.length) failures.push(`${maps} map images, expected at least ${modes.length}`);
     if (!/aria-label="ground truth"/.test(dom.stdout)) failures.push("no ground-truth map");
@@ -84,8 +148,9 @@ function main() {
       failures.push(`no screenshot written (chromium exit ${shot.status})`);
     }
     if (failures.length === 0) {
-      console.log(`${report}: OK: ${plots.length} robot plots, ${modes.length} series each ` +
-                  `(${modes.join(", ")}), ${maps} maps, no console errors; screenshot ${screenshot}`);
+      console.log(`${report}: OK: ${plots.length} robot plots, ${modes.length} log-axis series each ` +
+                  `(${modes.join(", ")}), ${tracks} trajectory tracks, ${maps} maps, no console errors; ` +
+                  `screenshot ${screenshot}`);
     }
   } finally {
     fs.rmSync(profile, { recursive: true, force: true });
