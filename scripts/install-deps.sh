@@ -15,6 +15,7 @@ packages=(
   nodejs                                   # MCAP validator, Foxglove schemas (install-npm.sh)
   chromium                                 # the report's browser test (headless)
   iproute2 nftables                        # the namespaced-network trial (deploy/netns/)
+  universal-ctags                          # tools/long-functions.sh (function lengths)
 )
 
 # npm: Debian's package, unless the installed nodejs bundles it (NodeSource builds do).
