@@ -27,6 +27,11 @@ find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)  # flags (header-only)
+if(NOT SWARM_AGENT_ONLY)
+  find_package(PNG REQUIRED)    # the monitor's map images
+  find_package(ZLIB REQUIRED)   # MCAP's CRC-32
+endif()
 
 # Every executable lands in one folder: the launcher finds world, agent and monitor beside it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -12,6 +12,8 @@ packages=(
   cyclonedds-dev:arm64                      # libddsc for the robot (idlc stays the host's)
   libspdlog-dev:arm64 libfmt-dev:arm64      # process logs
   libprotobuf-dev:arm64                     # scenario file (text protobuf), read on the robot too
+  libsystemd-dev:arm64                      # sd_notify (the robot's Type=notify unit)
+  libcli11-dev                              # flags; header-only, architecture all
   libeigen3-dev                             # header-only, architecture all
   nlohmann-json3-dev                        # header-only (the top-level CMakeLists finds it)
   file binutils                             # `file`, readelf for the budget report

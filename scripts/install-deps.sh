@@ -9,6 +9,9 @@ packages=(
   libeigen3-dev                            # estimation and geometry
   libprotobuf-dev protobuf-compiler        # scenario files (text format)
   libspdlog-dev                            # process logs
+  libcli11-dev                             # command-line flags (header-only)
+  libsystemd-dev                           # sd_notify for the robot's systemd unit
+  libpng-dev zlib1g-dev                    # the monitor's map PNGs, MCAP's CRC-32
   nlohmann-json3-dev                       # summary.json / metrics.json (header-only)
   libgtest-dev libgmock-dev                # tests
   libbenchmark-dev                         # benchmarks

@@ -7,19 +7,14 @@
 
 namespace swarm::io {
 
-// Encodes an 8-bit grayscale image, row-major with row 0 at the top, as a PNG. The image data
-// is stored uncompressed (deflate "stored" blocks): larger files, but no zlib dependency.
-// Returns an empty vector unless `width`, `height` > 0 and pixels.size() == width * height.
+// Encodes an 8-bit grayscale image, row-major with row 0 at the top, as a PNG (libpng,
+// deflate-compressed, tagged sRGB). Returns an empty vector unless `width`, `height` > 0 and
+// pixels.size() == width * height.
 std::vector<uint8_t> EncodeGrayscalePng(int width, int height, std::span<const uint8_t> pixels);
 
 // Writes EncodeGrayscalePng(...) to `path`. On failure returns false and, if `error` is not
 // null, sets it to a reason that names the path.
 bool WriteGrayscalePng(const std::string& path, int width, int height,
                        std::span<const uint8_t> pixels, std::string* error);
-
-// The checksums the format needs, exposed for tests: CRC-32 (ISO 3309, as in PNG chunks) and
-// Adler-32 (as in the zlib trailer).
-uint32_t Crc32(std::span<const uint8_t> bytes);
-uint32_t Adler32(std::span<const uint8_t> bytes);
 
 }  // namespace swarm::io

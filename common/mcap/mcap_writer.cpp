@@ -107,7 +107,7 @@ std::string Writer::Open(const std::string& path, const WriterOptions& options) 
   options_ = options;
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) return path + ": cannot create: " + std::strerror(errno);
-  data_crc_state_ = kCrc32Init;
+  data_crc_ = 0;
   std::string bytes(kMagic, sizeof(kMagic));
   std::string header;
   PutString(header, options_.profile);
@@ -253,7 +253,7 @@ void Writer::WriteToFile(const std::string& bytes) {
     Fail(std::string("write: ") + std::strerror(errno));
     return;
   }
-  data_crc_state_ = Crc32Update(data_crc_state_, bytes.data(), bytes.size());
+  data_crc_ = Crc32Update(data_crc_, bytes.data(), bytes.size());
   position_ += bytes.size();
 }
 
@@ -267,7 +267,7 @@ std::string Writer::Close() {
 
   // Data End closes the data section; its CRC covers every byte before it.
   std::string data_end;
-  PutU32(data_end, Crc32Final(data_crc_state_));
+  PutU32(data_end, data_crc_);
   std::string bytes;
   PutRecord(bytes, kDataEnd, data_end);
   WriteToFile(bytes);

@@ -107,7 +107,7 @@ class Writer {
   std::string error_;
   WriterOptions options_;
   uint64_t position_ = 0;
-  uint32_t data_crc_state_ = 0;
+  uint32_t data_crc_ = 0;  // CRC-32 of every byte written so far
 
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;

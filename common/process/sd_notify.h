@@ -6,37 +6,29 @@
 
 namespace swarm {
 
-// The systemd notify protocol (sd_notify(3)), written against the documented wire format so
-// the robot's agent needs no libsystemd: one datagram per state change ("READY=1",
-// "WATCHDOG=1", "STOPPING=1", "STATUS=..."), sent to the unix datagram socket systemd names
-// in NOTIFY_SOCKET. A path starting with '@' is an abstract socket (the '@' becomes a NUL).
-// Without NOTIFY_SOCKET (not started by systemd, or not Type=notify) every call is a no-op.
+// The systemd notify protocol (sd_notify(3)) through libsystemd: one message per state change
+// ("READY=1", "WATCHDOG=1", "STOPPING=1", "STATUS=...") to the socket systemd names in
+// NOTIFY_SOCKET. Without NOTIFY_SOCKET (not started by systemd, or not Type=notify) every call
+// is a no-op. libsystemd reads NOTIFY_SOCKET on every send, so the environment must not change
+// between FromEnvironment() and the last message.
 class SdNotifier {
  public:
   using Clock = std::chrono::steady_clock;
 
   // Disabled: sends nothing.
   SdNotifier() = default;
-  // `socket_path` as NOTIFY_SOCKET spells it (empty: disabled); `watchdog_interval` as
-  // WATCHDOG_USEC (zero: no watchdog).
-  SdNotifier(std::string socket_path, std::chrono::microseconds watchdog_interval);
-  ~SdNotifier();
-  SdNotifier(const SdNotifier&) = delete;
-  SdNotifier& operator=(const SdNotifier&) = delete;
-  SdNotifier(SdNotifier&& other) noexcept;
-  SdNotifier& operator=(SdNotifier&& other) noexcept;
 
   // From NOTIFY_SOCKET, WATCHDOG_USEC and WATCHDOG_PID (the watchdog is ours only when
   // WATCHDOG_PID is unset or names this process). A malformed variable disables that part and
   // is reported in `error()`; it is never fatal, the service just runs unsupervised.
   static SdNotifier FromEnvironment();
 
-  bool enabled() const { return fd_ >= 0; }
+  bool enabled() const { return enabled_; }
   // Empty when the environment was usable.
   const std::string& error() const { return error_; }
   std::chrono::microseconds watchdog_interval() const { return watchdog_interval_; }
 
-  // Sends `state` (newline-separated assignments) as one datagram. False when disabled or the
+  // Sends `state` (newline-separated assignments) as one message. False when disabled or the
   // send failed (systemd gone): callers go on either way.
   bool Notify(std::string_view state);
   bool Ready() { return Notify("READY=1"); }
@@ -48,10 +40,7 @@ class SdNotifier {
   bool KeepAlive(Clock::time_point now);
 
  private:
-  void Close();
-
-  int fd_ = -1;
-  std::string address_;  // sockaddr_un.sun_path bytes (leading NUL for abstract names)
+  bool enabled_ = false;
   std::chrono::microseconds watchdog_interval_{0};
   Clock::time_point last_watchdog_{};
   bool watchdog_sent_ = false;

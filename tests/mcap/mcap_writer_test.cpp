@@ -39,11 +39,17 @@ TEST(Crc32Test, MatchesTheStandardCheckValue) {
 TEST(Crc32Test, IncrementalEqualsOneShot) {
   std::string data;
   for (int i = 0; i < 1000; ++i) data.push_back(static_cast<char>(i * 7));
-  uint32_t state = kCrc32Init;
-  state = Crc32Update(state, data.data(), 3);
-  state = Crc32Update(state, data.data() + 3, 501);
-  state = Crc32Update(state, data.data() + 504, data.size() - 504);
-  EXPECT_EQ(Crc32Final(state), Crc32(data.data(), data.size()));
+  uint32_t crc = Crc32Update(0, data.data(), 3);
+  crc = Crc32Update(crc, data.data() + 3, 501);
+  crc = Crc32Update(crc, data.data() + 504, data.size() - 504);
+  EXPECT_EQ(crc, Crc32(data.data(), data.size()));
+  // Bit at a time from the definition, independent of the library.
+  uint32_t reference = 0xFFFFFFFFu;
+  for (const char byte : data) {
+    reference ^= static_cast<uint8_t>(byte);
+    for (int bit = 0; bit < 8; ++bit) reference = (reference >> 1) ^ (0xEDB88320u & (0u - (reference & 1u)));
+  }
+  EXPECT_EQ(crc, ~reference);
 }
 
 class WriterTest : public ::testing::Test {

@@ -1,8 +1,11 @@
 #include "common/io/png_writer.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -17,7 +20,7 @@ uint32_t ReadBigEndian32(const std::vector<uint8_t>& bytes, std::size_t at) {
          (uint32_t{bytes[at + 2]} << 8) | uint32_t{bytes[at + 3]};
 }
 
-// Bit-at-a-time CRC-32, independent of the table-driven one under test.
+// Bit-at-a-time CRC-32 from its definition, independent of the encoder.
 uint32_t SlowCrc32(const uint8_t* data, std::size_t size) {
   uint32_t crc = 0xFFFFFFFFU;
   for (std::size_t i = 0; i < size; ++i) {
@@ -56,42 +59,53 @@ std::vector<Chunk> ParseChunks(const std::vector<uint8_t>& png) {
   return chunks;
 }
 
-// Inflates a zlib stream that holds stored blocks only.
-std::vector<uint8_t> InflateStored(const std::vector<uint8_t>& zlib) {
-  if (zlib.size() < 6) {
-    ADD_FAILURE() << "zlib stream of " << zlib.size() << " bytes";
-    return {};
-  }
-  EXPECT_EQ(zlib.at(0) & 0x0F, 8);                      // deflate
-  EXPECT_EQ(((zlib.at(0) << 8) | zlib.at(1)) % 31, 0);  // header check
-  EXPECT_EQ(zlib.at(1) & 0x20, 0);                      // no preset dictionary
-  std::vector<uint8_t> out;
-  std::size_t at = 2;
-  bool final_block = false;
-  while (!final_block) {
-    final_block = (zlib.at(at) & 1) != 0;
-    EXPECT_EQ((zlib[at] >> 1) & 3, 0) << "not a stored block";
-    const unsigned len = zlib.at(at + 1) | (zlib.at(at + 2) << 8);
-    const unsigned nlen = zlib.at(at + 3) | (zlib.at(at + 4) << 8);
-    EXPECT_EQ(len ^ 0xFFFFU, nlen);
-    EXPECT_LE(len, 65535U);
-    at += 5;
-    out.insert(out.end(), zlib.begin() + static_cast<std::ptrdiff_t>(at),
-               zlib.begin() + static_cast<std::ptrdiff_t>(at + len));
-    at += len;
-  }
-  // Adler-32 recomputed here from its definition.
-  uint32_t a = 1, b = 0;
-  for (const uint8_t byte : out) {
-    a = (a + byte) % 65521;
-    b = (b + a) % 65521;
-  }
-  EXPECT_EQ(ReadBigEndian32(zlib, at), (b << 16) | a);
-  EXPECT_EQ(at + 4, zlib.size());
+// Inflates the image's zlib stream (zlib checks its header and Adler-32 trailer).
+std::vector<uint8_t> Inflate(const std::vector<uint8_t>& zlib, std::size_t expected_size) {
+  std::vector<uint8_t> out(expected_size + 1);  // one spare byte: a longer stream is caught
+  uLongf size = static_cast<uLongf>(out.size());
+  const int result = uncompress(out.data(), &size, zlib.data(), static_cast<uLong>(zlib.size()));
+  EXPECT_EQ(result, Z_OK) << "zlib stream of " << zlib.size() << " bytes";
+  out.resize(result == Z_OK ? size : 0);
   return out;
 }
 
-// Decodes our own output: one IHDR, IDATs, IEND; filter type 0 on every row.
+// Undoes PNG's per-row filters (PNG spec 9.2; one byte per pixel, so the left neighbour is one
+// byte back). libpng picks a filter per row, so all five types are handled.
+std::vector<uint8_t> Unfilter(const std::vector<uint8_t>& raw, uint32_t width, uint32_t height) {
+  std::vector<uint8_t> pixels(static_cast<std::size_t>(width) * height);
+  for (std::size_t row = 0; row < height; ++row) {
+    const uint8_t filter = raw[row * (width + 1)];
+    const uint8_t* in = raw.data() + row * (width + 1) + 1;
+    uint8_t* out = pixels.data() + row * width;
+    const uint8_t* up = row > 0 ? out - width : nullptr;
+    for (std::size_t x = 0; x < width; ++x) {
+      const int a = x > 0 ? out[x - 1] : 0;
+      const int b = up != nullptr ? up[x] : 0;
+      const int c = (x > 0 && up != nullptr) ? up[x - 1] : 0;
+      int predicted = 0;
+      switch (filter) {
+        case 0: predicted = 0; break;
+        case 1: predicted = a; break;
+        case 2: predicted = b; break;
+        case 3: predicted = (a + b) / 2; break;
+        case 4: {
+          const int p = a + b - c;
+          const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+          predicted = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+          break;
+        }
+        default:
+          ADD_FAILURE() << "filter type " << int{filter} << " of row " << row;
+          return {};
+      }
+      out[x] = static_cast<uint8_t>(in[x] + predicted);
+    }
+  }
+  return pixels;
+}
+
+// Decodes our own output: IHDR first, consecutive IDATs, IEND last; ancillary chunks (lower-case
+// first letter, such as sRGB) may stand between IHDR and the IDATs.
 std::vector<uint8_t> Decode(const std::vector<uint8_t>& png, uint32_t* width, uint32_t* height) {
   const std::vector<Chunk> chunks = ParseChunks(png);
   EXPECT_GE(chunks.size(), 3U);
@@ -109,50 +123,31 @@ std::vector<uint8_t> Decode(const std::vector<uint8_t>& png, uint32_t* width, ui
   EXPECT_EQ(ihdr[12], 0);  // not interlaced
 
   std::vector<uint8_t> zlib;
+  bool idat_seen = false;
+  bool idat_ended = false;
   for (std::size_t i = 1; i + 1 < chunks.size(); ++i) {
-    EXPECT_EQ(chunks[i].type, "IDAT");
-    zlib.insert(zlib.end(), chunks[i].data.begin(), chunks[i].data.end());
+    if (chunks[i].type == "IDAT") {
+      EXPECT_FALSE(idat_ended) << "IDAT chunks must be consecutive";
+      idat_seen = true;
+      zlib.insert(zlib.end(), chunks[i].data.begin(), chunks[i].data.end());
+    } else {
+      EXPECT_TRUE(std::islower(static_cast<unsigned char>(chunks[i].type[0])))
+          << "unexpected critical chunk " << chunks[i].type;
+      idat_ended = idat_seen;
+    }
   }
-  const std::vector<uint8_t> raw = InflateStored(zlib);
-  EXPECT_EQ(raw.size(), static_cast<std::size_t>(*height) * (*width + 1));
-  std::vector<uint8_t> pixels;
-  for (std::size_t row = 0; row < *height; ++row) {
-    const std::size_t start = row * (*width + 1);
-    EXPECT_EQ(raw[start], 0) << "filter type of row " << row;
-    pixels.insert(pixels.end(), raw.begin() + static_cast<std::ptrdiff_t>(start + 1),
-                  raw.begin() + static_cast<std::ptrdiff_t>(start + 1 + *width));
-  }
-  return pixels;
+  EXPECT_TRUE(idat_seen);
+  const std::size_t stride = *width + 1;  // filter-type byte, then the row
+  const std::vector<uint8_t> raw = Inflate(zlib, static_cast<std::size_t>(*height) * stride);
+  EXPECT_EQ(raw.size(), static_cast<std::size_t>(*height) * stride);
+  if (raw.size() != static_cast<std::size_t>(*height) * stride) return {};
+  return Unfilter(raw, *width, *height);
 }
 
 std::vector<uint8_t> Gradient(int width, int height) {
   std::vector<uint8_t> pixels(static_cast<std::size_t>(width) * height);
   for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<uint8_t>(i * 7 + i / 13);
   return pixels;
-}
-
-TEST(Checksums, KnownVectors) {
-  const std::string check = "123456789";
-  const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(check.data()),
-                                       check.size());
-  EXPECT_EQ(Crc32(bytes), 0xCBF43926U);
-  const std::string wikipedia = "Wikipedia";
-  EXPECT_EQ(Adler32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(wikipedia.data()),
-                                             wikipedia.size())),
-            0x11E60398U);
-  EXPECT_EQ(Crc32({}), 0U);
-  EXPECT_EQ(Adler32({}), 1U);
-}
-
-TEST(Checksums, AdlerOnLongRunsOfMaximalBytes) {
-  // Long runs of 0xFF are where a careless Adler-32 overflows between modulo reductions.
-  const std::vector<uint8_t> ones(100000, 0xFF);
-  uint32_t a = 1, b = 0;
-  for (const uint8_t byte : ones) {
-    a = (a + byte) % 65521;
-    b = (b + a) % 65521;
-  }
-  EXPECT_EQ(Adler32(ones), (b << 16) | a);
 }
 
 TEST(EncodeGrayscalePng, SmallImageRoundTrips) {
@@ -165,8 +160,8 @@ TEST(EncodeGrayscalePng, SmallImageRoundTrips) {
   EXPECT_EQ(height, 3U);
 }
 
-TEST(EncodeGrayscalePng, LargeImageSpansSeveralStoredBlocks) {
-  // 300 x 300 plus filter bytes is 90300 bytes: two stored blocks.
+TEST(EncodeGrayscalePng, LargeImageRoundTrips) {
+  // 300 x 300 plus filter bytes is 90300 bytes: more than one deflate block and IDAT chunk.
   const std::vector<uint8_t> pixels = Gradient(300, 300);
   const std::vector<uint8_t> png = EncodeGrayscalePng(300, 300, pixels);
   uint32_t width = 0, height = 0;

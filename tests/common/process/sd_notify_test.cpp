@@ -55,6 +55,33 @@ class FakeSystemd {
   bool bound_ = false;
 };
 
+// The environment systemd gives a Type=notify service; cleared again when it goes.
+class ServiceEnvironment {
+ public:
+  ServiceEnvironment(const std::string& socket, std::optional<std::string> watchdog_usec,
+                     std::optional<std::string> watchdog_pid = std::nullopt) {
+    ::setenv("NOTIFY_SOCKET", socket.c_str(), 1);
+    Set("WATCHDOG_USEC", watchdog_usec);
+    Set("WATCHDOG_PID", watchdog_pid);
+  }
+  ~ServiceEnvironment() {
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+    ::unsetenv("WATCHDOG_PID");
+  }
+  ServiceEnvironment(const ServiceEnvironment&) = delete;
+  ServiceEnvironment& operator=(const ServiceEnvironment&) = delete;
+
+ private:
+  static void Set(const char* name, const std::optional<std::string>& value) {
+    if (value) {
+      ::setenv(name, value->c_str(), 1);
+    } else {
+      ::unsetenv(name);
+    }
+  }
+};
+
 std::string TempSocketPath() {
   return "/tmp/sd_notify_test_" + std::to_string(::getpid()) + "_" +
          std::to_string(std::rand()) + ".sock";
@@ -63,8 +90,10 @@ std::string TempSocketPath() {
 TEST(SdNotifierTest, PathSocketReceivesReadyWatchdogAndStopping) {
   FakeSystemd systemd(TempSocketPath());
   ASSERT_TRUE(systemd.bound());
-  SdNotifier notifier(systemd.name(), microseconds(0));
+  ServiceEnvironment environment(systemd.name(), std::nullopt);
+  SdNotifier notifier = SdNotifier::FromEnvironment();
   ASSERT_TRUE(notifier.enabled()) << notifier.error();
+  EXPECT_TRUE(notifier.error().empty()) << notifier.error();
   EXPECT_TRUE(notifier.Ready());
   EXPECT_EQ(systemd.Receive(), "READY=1");
   EXPECT_TRUE(notifier.Notify("STATUS=stalled 1.2 s"));
@@ -76,7 +105,8 @@ TEST(SdNotifierTest, PathSocketReceivesReadyWatchdogAndStopping) {
 TEST(SdNotifierTest, AbstractSocketNameStartingWithAt) {
   FakeSystemd systemd("@sd_notify_test/" + std::to_string(::getpid()));
   ASSERT_TRUE(systemd.bound());
-  SdNotifier notifier(systemd.name(), microseconds(0));
+  ServiceEnvironment environment(systemd.name(), std::nullopt);
+  SdNotifier notifier = SdNotifier::FromEnvironment();
   EXPECT_TRUE(notifier.Ready());
   EXPECT_EQ(systemd.Receive(), "READY=1");
 }
@@ -84,7 +114,9 @@ TEST(SdNotifierTest, AbstractSocketNameStartingWithAt) {
 TEST(SdNotifierTest, WatchdogPingsAtHalfTheInterval) {
   FakeSystemd systemd(TempSocketPath());
   ASSERT_TRUE(systemd.bound());
-  SdNotifier notifier(systemd.name(), microseconds(2'000'000));  // WatchdogSec=2
+  ServiceEnvironment environment(systemd.name(), "2000000");  // WatchdogSec=2
+  SdNotifier notifier = SdNotifier::FromEnvironment();
+  ASSERT_EQ(notifier.watchdog_interval(), microseconds(2'000'000));
   const auto t0 = SdNotifier::Clock::time_point{} + std::chrono::hours(1);
   EXPECT_TRUE(notifier.KeepAlive(t0));  // the first call pings at once
   EXPECT_EQ(systemd.Receive(), "WATCHDOG=1");
@@ -100,7 +132,9 @@ TEST(SdNotifierTest, WatchdogPingsAtHalfTheInterval) {
 TEST(SdNotifierTest, NoWatchdogIntervalMeansNoPings) {
   FakeSystemd systemd(TempSocketPath());
   ASSERT_TRUE(systemd.bound());
-  SdNotifier notifier(systemd.name(), microseconds(0));
+  ServiceEnvironment environment(systemd.name(), std::nullopt);
+  SdNotifier notifier = SdNotifier::FromEnvironment();
+  EXPECT_TRUE(notifier.enabled());
   EXPECT_FALSE(notifier.KeepAlive(SdNotifier::Clock::now()));
   EXPECT_EQ(systemd.Receive(milliseconds(50)), std::nullopt);
 }
@@ -168,7 +202,8 @@ TEST(SdNotifierTest, SendToAVanishedSocketFailsQuietly) {
     ASSERT_TRUE(systemd.bound());
     path = systemd.name();
   }
-  SdNotifier notifier(path, microseconds(0));
+  ServiceEnvironment environment(path, std::nullopt);
+  SdNotifier notifier = SdNotifier::FromEnvironment();
   EXPECT_TRUE(notifier.enabled());
   EXPECT_FALSE(notifier.Ready());
 }
