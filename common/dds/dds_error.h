@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace swarm::dds {
 
@@ -18,10 +19,22 @@ class DdsError : public std::runtime_error {
   dds_return_t code_;
 };
 
+// Throws the DdsError for a failed call: "`operation` `subject`: Cyclone's reason". Out of the
+// callers' line so that they build no string unless something failed.
+[[noreturn, gnu::cold, gnu::noinline]] inline void ThrowDdsError(dds_return_t code,
+                                                                 std::string_view operation,
+                                                                 std::string_view subject) {
+  std::string what(operation);
+  if (!subject.empty()) what.append(" ").append(subject);
+  throw DdsError(what, code);
+}
+
 // Returns `result` when it is a valid entity or a non-negative count; throws DdsError naming
-// `operation` otherwise. Every C call's result goes through this.
-inline dds_return_t Check(dds_return_t result, const std::string& operation) {
-  if (result < 0) throw DdsError(operation, result);
+// `operation` and `subject` (a topic name, say) otherwise. Every C call's result goes through
+// this, hot paths included: nothing is allocated on success.
+inline dds_return_t Check(dds_return_t result, std::string_view operation,
+                          std::string_view subject = {}) {
+  if (result < 0) [[unlikely]] ThrowDdsError(result, operation, subject);
   return result;
 }
 

@@ -14,10 +14,6 @@ Qos MakeQos(QosProfile profile) {
       dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
       break;
-    case QosProfile::kBestEffortLatest:
-      dds_qset_reliability(qos.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
-      dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 8);
-      break;
   }
   return qos;
 }

@@ -16,7 +16,6 @@ using Qos = std::unique_ptr<dds_qos_t, QosDeleter>;
 enum class QosProfile {
   kReliableKeepAll,        // nothing may be lost (lockstep data, estimates for the monitor)
   kReliableLatestDurable,  // only the newest per robot matters, late joiners get it (maps, lifecycle)
-  kBestEffortLatest,       // loss is the point (peer traffic under injected faults)
 };
 
 Qos MakeQos(QosProfile profile);

@@ -41,7 +41,7 @@ class Topic {
     Qos qos = MakeQos(TopicTraits<Msg>::kQos);
     topic_ = Entity(Check(dds_create_topic(participant.handle(), TopicTraits<Msg>::Descriptor(),
                                            name_.c_str(), qos.get(), nullptr),
-                          "dds_create_topic " + name_));
+                          "dds_create_topic", name_));
   }
   std::string name_;
   Entity topic_;
@@ -54,19 +54,18 @@ class Writer {
     Qos qos = MakeQos(TopicTraits<Msg>::kQos);
     writer_ = Entity(Check(dds_create_writer(participant.publisher(), topic.handle(), qos.get(),
                                              nullptr),
-                           std::string("dds_create_writer ") + TopicTraits<Msg>::kName));
+                           "dds_create_writer", TopicTraits<Msg>::kName));
   }
 
   void Write(const Msg& sample) const {
-    Check(dds_write(writer_.handle(), &sample),
-          std::string("dds_write ") + TopicTraits<Msg>::kName);
+    Check(dds_write(writer_.handle(), &sample), "dds_write", TopicTraits<Msg>::kName);
   }
 
   // Number of readers currently matched.
   int MatchedReaders() const {
     dds_publication_matched_status_t status{};
     Check(dds_get_publication_matched_status(writer_.handle(), &status),
-          "dds_get_publication_matched_status");
+          "dds_get_publication_matched_status", TopicTraits<Msg>::kName);
     return static_cast<int>(status.current_count);
   }
 
@@ -75,7 +74,7 @@ class Writer {
   bool WaitForAcks(std::chrono::milliseconds timeout) const {
     const dds_return_t rc = dds_wait_for_acks(writer_.handle(), DDS_MSECS(timeout.count()));
     if (rc == DDS_RETCODE_TIMEOUT) return false;
-    Check(rc, "dds_wait_for_acks");
+    Check(rc, "dds_wait_for_acks", TopicTraits<Msg>::kName);
     return true;
   }
 
@@ -92,7 +91,7 @@ class Reader {
     Qos qos = MakeQos(TopicTraits<Msg>::kQos);
     reader_ = Entity(Check(dds_create_reader(participant.subscriber(), topic.handle(), qos.get(),
                                              nullptr),
-                           std::string("dds_create_reader ") + TopicTraits<Msg>::kName));
+                           "dds_create_reader", TopicTraits<Msg>::kName));
   }
 
   // Takes everything available and calls `on_sample` for each sample that carries data
@@ -103,8 +102,8 @@ class Reader {
     for (;;) {
       void* samples[kBatch] = {nullptr};
       dds_sample_info_t infos[kBatch];
-      const int n = Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch),
-                          std::string("dds_take ") + TopicTraits<Msg>::kName);
+      const int n = Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch), "dds_take",
+                          TopicTraits<Msg>::kName);
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
           on_sample(*static_cast<const Msg*>(samples[i]));
@@ -119,7 +118,7 @@ class Reader {
   int MatchedWriters() const {
     dds_subscription_matched_status_t status{};
     Check(dds_get_subscription_matched_status(reader_.handle(), &status),
-          "dds_get_subscription_matched_status");
+          "dds_get_subscription_matched_status", TopicTraits<Msg>::kName);
     return static_cast<int>(status.current_count);
   }
 
