@@ -60,7 +60,8 @@ std::string WithDefault(const std::string& help, const std::string& default_text
 FlagSet::FlagSet(std::string program, std::string summary)
     : program_(std::move(program)), app_(std::make_unique<CLI::App>(summary, program_)) {
   app_->set_help_flag("--help", "show this help");
-  // Help lines are long; CLI11's default column of 30 would push most onto their own column.
+  // Wide enough for our longest name with its type ("--stall-max-predict NUMBER"), so every
+  // description starts in one column.
   app_->get_formatter()->column_width(34);
 }
 
