@@ -47,7 +47,9 @@ void BM_CovarianceIntersectionCorrection(benchmark::State& state) {
   for (auto _ : state) {
     PoseEkf ekf(own, P);
     ekf.Correct(std::span<const Measurement>(&imu, 1));
-    for (const Measurement& m : peers) benchmark::DoNotOptimize(ekf.CorrectCovarianceIntersection(m));
+    for (const Measurement& m : peers) {
+      benchmark::DoNotOptimize(ekf.CorrectBySplitCi(std::span<const Measurement>(&m, 1)));
+    }
   }
 }
 
@@ -62,7 +64,7 @@ void BM_CiWithScaleStates(benchmark::State& state, const CiOptions options) {
   for (auto _ : state) {
     PoseEkf ekf(own, P, 0.0125, WheelScaleStates::kEstimate);
     ekf.Correct(std::span<const Measurement>(&imu, 1));
-    benchmark::DoNotOptimize(ekf.CorrectPeersCovarianceIntersection(peers, 0.99, options));
+    benchmark::DoNotOptimize(ekf.CorrectBySplitCi(peers, 0.99, options));
   }
 }
 

@@ -14,12 +14,12 @@ foreach(_source IN LISTS _swarm_core_sources)
 endforeach()
 
 add_library(swarm_estimation STATIC
-  estimation/covariance_intersection.cpp
   estimation/measurement.cpp
   estimation/motion_model.cpp
   estimation/range_bearing.cpp
   estimation/joint_pose_ekf.cpp
-  estimation/pose_ekf.cpp)
+  estimation/pose_ekf.cpp
+  estimation/stacked_update.cpp)
 target_include_directories(swarm_estimation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_estimation PUBLIC Eigen3::Eigen swarm_geometry PRIVATE swarm_warnings)
 

@@ -42,8 +42,7 @@ estimation::CorrectionReport AgentPipeline::FusePeerItems(const std::vector<Peer
   }
   // Covariance intersection: each peer measurement may share information with us (and with
   // the others) in a way nobody tracks.
-  return ekf_.CorrectPeersCovarianceIntersection(measurements_, options_.gate_probability,
-                                                 options_.ci);
+  return ekf_.CorrectBySplitCi(measurements_, options_.gate_probability, options_.ci);
 }
 
 void AgentPipeline::FuseEntry(HistoryEntry& entry) {

@@ -2,9 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <optional>
 
 #include "agent/core/estimation/measurement.h"
 #include "agent/core/estimation/range_bearing.h"
+#include "agent/core/estimation/stacked_update.h"
 #include "common/geometry/angle.h"
 
 namespace swarm::estimation {
@@ -12,16 +14,16 @@ namespace swarm::estimation {
 JointPoseEkf::JointPoseEkf(const std::vector<Pose2>& start_poses,
                            const std::vector<Eigen::Matrix3d>& start_covariances,
                            double wheel_scale_sigma, WheelScaleStates scale_states) {
-  estimate_scale_ = wheel_scale_sigma > 0.0 && scale_states == WheelScaleStates::kEstimate;
+  scale_states_ = wheel_scale_sigma > 0.0 ? scale_states : WheelScaleStates::kNone;
   robots_ = static_cast<Eigen::Index>(start_poses.size());
-  const Eigen::Index states = (wheel_scale_sigma > 0.0 ? 5 : 3) * robots_;
+  const Eigen::Index states = (has_scale_errors() ? 5 : 3) * robots_;
   x_ = Eigen::VectorXd::Zero(states);
   P_ = Eigen::MatrixXd::Zero(states, states);
   for (Eigen::Index i = 0; i < robots_; ++i) {
     x_.segment<3>(3 * i) = start_poses[static_cast<size_t>(i)];
     P_.block<3, 3>(3 * i, 3 * i) = start_covariances[static_cast<size_t>(i)];
   }
-  if (wheel_scale_sigma > 0.0) {
+  if (has_scale_errors()) {
     P_.bottomRightCorner(2 * robots_, 2 * robots_).diagonal().setConstant(
         wheel_scale_sigma * wheel_scale_sigma);
   }
@@ -50,93 +52,67 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
-bool JointPoseEkf::Linearize(const JointObservation& o, Eigen::VectorXd* innovation,
-                             Eigen::MatrixXd* jacobian) const {
+std::optional<LinearizedRows> JointPoseEkf::Linearize(const JointObservation& o) const {
   const int n = size();
   if (o.robot < 0 || o.robot >= n || !o.z.allFinite() || o.R.rows() != o.z.size() ||
       !IsValidCovariance(o.R)) {
-    return false;
+    return std::nullopt;
   }
-  *jacobian = Eigen::MatrixXd::Zero(o.z.size(), x_.size());
+  LinearizedRows rows;
+  rows.H = Eigen::MatrixXd::Zero(o.z.size(), x_.size());
+  rows.R = &o.R;
   const Pose2 me = pose(o.robot);
   switch (o.kind) {
     case JointObservation::Kind::kHeading:
-      if (o.z.size() != 1) return false;
-      *innovation = Eigen::VectorXd::Constant(1, WrapAngle(o.z[0] - me[kTheta]));
-      (*jacobian)(0, 3 * o.robot + kTheta) = 1.0;
-      return true;
+      if (o.z.size() != 1) return std::nullopt;
+      rows.nu = Eigen::VectorXd::Constant(1, WrapAngle(o.z[0] - me[kTheta]));
+      rows.H(0, 3 * o.robot + kTheta) = 1.0;
+      return rows;
     case JointObservation::Kind::kPositionFix:
-      if (o.z.size() != 2) return false;
-      *innovation = o.z - me.head<2>();
-      jacobian->block<2, 2>(0, 3 * o.robot) = Eigen::Matrix2d::Identity();
-      return true;
+      if (o.z.size() != 2) return std::nullopt;
+      rows.nu = o.z - me.head<2>();
+      rows.H.block<2, 2>(0, 3 * o.robot) = Eigen::Matrix2d::Identity();
+      return rows;
     case JointObservation::Kind::kRangeBearing: {
-      if (o.z.size() != 2 || o.other < 0 || o.other >= n || o.other == o.robot) return false;
+      if (o.z.size() != 2 || o.other < 0 || o.other >= n || o.other == o.robot) {
+        return std::nullopt;
+      }
       const Pose2 other = pose(o.other);
-      if ((other.head<2>() - me.head<2>()).norm() < kMinPeerRange_m) return false;
+      if ((other.head<2>() - me.head<2>()).norm() < kMinPeerRange_m) return std::nullopt;
       const RangeBearingLinearization l = LinearizeRangeBearing(me, other);
-      *innovation = o.z - l.predicted;
-      (*innovation)[1] = WrapAngle((*innovation)[1]);
-      jacobian->block<2, 3>(0, 3 * o.robot) = l.by_detector;
-      jacobian->block<2, 3>(0, 3 * o.other) = l.by_target;
-      return true;
+      rows.nu = o.z - l.predicted;
+      rows.nu[1] = WrapAngle(rows.nu[1]);
+      rows.H.block<2, 3>(0, 3 * o.robot) = l.by_detector;
+      rows.H.block<2, 3>(0, 3 * o.other) = l.by_target;
+      return rows;
     }
   }
-  return false;
+  return std::nullopt;
 }
 
 CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observations,
                                        double gate_probability) {
   CorrectionReport report;
-  std::vector<Eigen::VectorXd> innovations;
-  std::vector<Eigen::MatrixXd> jacobians;
-  std::vector<const Eigen::MatrixXd*> covariances;
-  Eigen::Index rows = 0;
-  for (const JointObservation& o : observations) {
-    Eigen::VectorXd nu;
-    Eigen::MatrixXd H;
-    if (!Linearize(o, &nu, &H) || o.R.rows() != nu.size() || o.R.cols() != nu.size()) {
-      ++report.rejected_invalid;
-      continue;
-    }
-    if (!WithinGate(nu, H * P_ * H.transpose() + o.R, gate_probability)) {
-      ++report.gated;
-      continue;
-    }
-    rows += nu.size();
-    innovations.push_back(std::move(nu));
-    jacobians.push_back(std::move(H));
-    covariances.push_back(&o.R);
-  }
-  if (innovations.empty()) return report;
-  Eigen::VectorXd nu(rows);
-  Eigen::MatrixXd H(rows, x_.size());
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(rows, rows);
-  Eigen::Index row = 0;
-  for (size_t i = 0; i < innovations.size(); ++i) {
-    const Eigen::Index m = innovations[i].size();
-    nu.segment(row, m) = innovations[i];
-    H.middleRows(row, m) = jacobians[i];
-    R.block(row, row, m, m) = *covariances[i];
-    row += m;
-  }
-  const Eigen::MatrixXd PHt = P_ * H.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> S(H * PHt + R);
-  if (S.info() != Eigen::Success) {
-    report.rejected_invalid += static_cast<int>(innovations.size());
+  const std::optional<StackedUpdate> update = BuildStackedUpdate(
+      observations, [this](const JointObservation& o) { return Linearize(o); }, P_,
+      gate_probability, &report);
+  if (!update) return report;
+  std::optional<KalmanGain> gain = ComputeKalmanGain(P_, update->H, update->R);
+  if (!gain) {
+    report.rejected_invalid += update->measurements;
     return report;
   }
-  Eigen::MatrixXd K = S.solve(PHt.transpose()).transpose();
   // Schmidt (unless estimated): the scale errors are considered, their gain rows zero. The
   // Joseph form below is exact for any gain, so P stays the true covariance of that one.
-  if (has_scale_errors() && !estimate_scale_) K.bottomRows(2 * robots_).setZero();
-  report.nis = nu.dot(S.solve(nu));
-  x_ += K * nu;
+  if (scale_states_ == WheelScaleStates::kConsider) gain->K.bottomRows(2 * robots_).setZero();
+  const Eigen::MatrixXd& K = gain->K;
+  report.nis = update->nu.dot(gain->S.solve(update->nu));
+  x_ += K * update->nu;
   for (int i = 0; i < size(); ++i) x_[3 * i + kTheta] = WrapAngle(x_[3 * i + kTheta]);
-  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(x_.size(), x_.size()) - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(x_.size(), x_.size()) - K * update->H;
+  P_ = I_KH * P_ * I_KH.transpose() + K * update->R * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
-  report.fused = static_cast<int>(innovations.size());
+  report.fused = update->measurements;
   return report;
 }
 

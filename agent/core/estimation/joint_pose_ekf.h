@@ -1,11 +1,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "agent/core/estimation/motion_model.h"
-#include "agent/core/estimation/pose_ekf.h"
+#include "agent/core/estimation/stacked_update.h"
+#include "agent/core/estimation/wheel_scale.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::estimation {
@@ -38,8 +40,9 @@ struct JointObservation {
 // (full gain), as the agents' own filters can. State layout: 3N poses, then 2N scale errors.
 class JointPoseEkf {
  public:
-  // One start pose and SPD covariance per robot; `wheel_scale_sigma` >= 0 (0: no consider
-  // states, the caller's Q has to stand in for the bias).
+  // One start pose and SPD covariance per robot; `wheel_scale_sigma` >= 0, the scale states'
+  // prior (1 sigma). With 0 or kNone there are none, and the caller's Q has to stand in for
+  // the bias.
   JointPoseEkf(const std::vector<Pose2>& start_poses,
                const std::vector<Eigen::Matrix3d>& start_covariances,
                double wheel_scale_sigma = 0.0,
@@ -62,15 +65,15 @@ class JointPoseEkf {
   }
 
  private:
-  // h(x) and H for one observation; false when unusable (bad index, too close, non-finite).
-  bool Linearize(const JointObservation& observation, Eigen::VectorXd* innovation,
-                 Eigen::MatrixXd* jacobian) const;
+  // The rows of one observation at the current state (nu = z - h(x), H over all states);
+  // nullopt when unusable (bad index or dimension, R not SPD, too close, non-finite).
+  std::optional<LinearizedRows> Linearize(const JointObservation& observation) const;
 
-  bool has_scale_errors() const { return x_.size() > 3 * robots_; }
+  bool has_scale_errors() const { return scale_states_ != WheelScaleStates::kNone; }
   Eigen::Index scale_at(int index) const { return 3 * robots_ + 2 * index; }
 
   Eigen::Index robots_ = 0;
-  bool estimate_scale_ = false;
+  WheelScaleStates scale_states_ = WheelScaleStates::kNone;
   Eigen::VectorXd x_;  // poses, then scale errors (0 when considered, not estimated)
   Eigen::MatrixXd P_;
 };

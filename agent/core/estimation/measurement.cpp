@@ -31,6 +31,10 @@ double LowerRegularizedGamma(double s, double x) {
 
 }  // namespace
 
+bool SameSharedSource(const Measurement::SharedSource& a, const Measurement::SharedSource& b) {
+  return a.pose == b.pose && a.covariance == b.covariance;
+}
+
 Measurement MakeHeadingMeasurement(double yaw_rad, double sigma_rad) {
   Measurement measurement;
   measurement.source = "imu";

@@ -41,6 +41,11 @@ struct Measurement {
   std::function<Linearization(const Pose2&)> model;
 };
 
+// Whether `a` and `b` are one peer estimate (exact comparison on purpose: one peer's estimate
+// of one step arrives by two routes with the same bits; anything else is another estimate,
+// whose correlation with this one is unknown).
+bool SameSharedSource(const Measurement::SharedSource& a, const Measurement::SharedSource& b);
+
 // Absolute yaw `yaw_rad` [rad] with standard deviation `sigma_rad` > 0. H = [0 0 1].
 Measurement MakeHeadingMeasurement(double yaw_rad, double sigma_rad);
 

@@ -2,56 +2,41 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <numbers>
+#include <optional>
 #include <vector>
 
 #include "agent/core/estimation/golden_section.h"
-#include "common/geometry/angle.h"
 
 namespace swarm::estimation {
 namespace {
 
-// Linearises `measurement` at `x` and forms the wrapped innovation; false when anything about
-// it is unusable, so that one bad reading cannot reach the state.
-bool Linearize(const Measurement& measurement, const Pose2& x, Eigen::VectorXd* innovation,
-               Eigen::MatrixXd* jacobian) {
+// (0) Validates `measurement` and (1) linearises it at `x`: nu = z - h(x), angular rows
+// wrapped. nullopt when anything about it is unusable, so that one bad reading cannot reach
+// the state. All of R is taken as independent of the estimate (R_shared is for split CI).
+std::optional<LinearizedRows> Linearize(const Measurement& measurement, const Pose2& x) {
   const Eigen::Index m = measurement.z.size();
-  if (m == 0 || !measurement.z.allFinite() || !measurement.model) return false;
-  if (measurement.R.rows() != m || !IsValidCovariance(measurement.R)) return false;
+  if (m == 0 || !measurement.z.allFinite() || !measurement.model) return std::nullopt;
+  if (measurement.R.rows() != m || !IsValidCovariance(measurement.R)) return std::nullopt;
   for (const int row : measurement.angular_rows) {
-    if (row < 0 || row >= m) return false;
+    if (row < 0 || row >= m) return std::nullopt;
   }
   Linearization linearization = measurement.model(x);
   if (linearization.predicted.size() != m || linearization.jacobian.rows() != m ||
       linearization.jacobian.cols() != 3 || !linearization.predicted.allFinite() ||
       !linearization.jacobian.allFinite()) {
-    return false;
+    return std::nullopt;
   }
-  *innovation = measurement.z - linearization.predicted;
-  for (const int row : measurement.angular_rows) {
-    (*innovation)[row] = WrapAngle((*innovation)[row]);
-  }
-  *jacobian = std::move(linearization.jacobian);
-  return true;
-}
-
-// WrapAngle may move an in-range angle by an ulp; leaving it alone keeps a no-op exact.
-double Wrapped(double angle_rad) {
-  return (angle_rad >= -std::numbers::pi && angle_rad < std::numbers::pi) ? angle_rad
-                                                                          : WrapAngle(angle_rad);
-}
-
-Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& P) { return 0.5 * (P + P.transpose()); }
-
-// Exact comparison on purpose: one peer's estimate of one step arrives by two routes with the
-// same bits; anything else is another estimate, whose correlation with this one is unknown.
-bool SameSource(const Measurement::SharedSource& a, const Measurement::SharedSource& b) {
-  return a.pose == b.pose && a.covariance == b.covariance;
+  LinearizedRows rows;
+  rows.nu = measurement.z - linearization.predicted;
+  for (const int row : measurement.angular_rows) rows.nu[row] = WrapAngle(rows.nu[row]);
+  rows.H = std::move(linearization.jacobian);
+  rows.R = &measurement.R;
+  rows.gate = measurement.gate;
+  return rows;
 }
 
 // `shared` is a symmetric, positive semi-definite part of `total` with total - shared also
@@ -71,19 +56,130 @@ bool IsSplitOf(const Eigen::MatrixXd& shared, const Eigen::MatrixXd& total) {
          rest_eig.eigenvalues().minCoeff() >= tolerance;
 }
 
+// Split CI's validation on top of Linearize: the shared source, if any, must be well formed
+// (J m x 3, all finite), and R_shared a split of R. Sets the rows' shared part (zero when the
+// measurement has none) and source; false when the measurement must be refused.
+bool AttachSharedPart(const Measurement& measurement, LinearizedRows* rows) {
+  const Eigen::Index m = rows->nu.size();
+  if (const auto& shared = measurement.shared_source) {
+    if (shared->jacobian.rows() != m || shared->jacobian.cols() != 3 ||
+        !shared->jacobian.allFinite() || !shared->covariance.allFinite() ||
+        !shared->pose.allFinite()) {
+      return false;
+    }
+    rows->source = &*shared;
+  }
+  if (measurement.R_shared.size() == 0) {
+    rows->R_shared = Eigen::MatrixXd::Zero(m, m);  // all of R is the sensor's own
+    return true;
+  }
+  if (measurement.R_shared.rows() != m || measurement.R_shared.cols() != m ||
+      !IsSplitOf(measurement.R_shared, measurement.R)) {
+    return false;
+  }
+  rows->R_shared = measurement.R_shared;
+  return true;
+}
+
 // CI's weight stays inside (0, 1): at the ends one side's covariance is divided by zero.
 constexpr double kMinOmega = 1e-4;
 // The fused trace is flat at its minimum, so omega to 1e-4 changes it by about 1e-8 relative.
 constexpr double kOmegaTolerance = 1e-4;
 
+// Split CI's inflation for weight omega in (0, 1) and correlation bound rho in [0, 1] (see
+// CiOptions): our prior P becomes P (1 + rho (1 - omega) / omega), the shared part R_s of the
+// noise R_s (1 + rho omega / (1 - omega)), the independent part R_i stays. rho = 1 is split CI
+// itself, P / omega and R_s / (1 - omega).
+struct SplitCiInflation {
+  const Eigen::Matrix3d& P;
+  const StackedUpdate& update;
+  double rho;
+
+  Eigen::Matrix3d Prior(double omega) const {
+    const double factor = 1.0 + rho * (1.0 - omega) / omega;
+    return factor * P;
+  }
+  Eigen::MatrixXd Noise(double omega) const {
+    const double factor = 1.0 + rho * omega / (1.0 - omega);
+    return update.R + factor * update.R_shared;
+  }
+  // trace((P(omega)^-1 + H^T R(omega)^-1 H)^-1), the fused covariance's; +inf where a factor
+  // is not positive definite.
+  double FusedTrace(double omega) const {
+    const Eigen::LLT<Eigen::MatrixXd> R_llt(Noise(omega));
+    if (R_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    const Eigen::LLT<Eigen::Matrix3d> prior_llt(Prior(omega));
+    if (prior_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    const Eigen::Matrix3d info = prior_llt.solve(Eigen::Matrix3d::Identity()) +
+                                 update.H.transpose() * R_llt.solve(update.H);
+    const Eigen::LLT<Eigen::Matrix3d> llt(info);
+    if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    return llt.solve(Eigen::Matrix3d::Identity()).trace();
+  }
+  // The omega in [kMinOmega, 1 - kMinOmega] of the smallest fused trace (a unimodal function).
+  double BestOmega() const {
+    return MinimizeUnimodal([this](double omega) { return FusedTrace(omega); }, kMinOmega,
+                            1.0 - kMinOmega, kOmegaTolerance);
+  }
+};
+
+// The plain NIS nu^T (H P H^T + R_i + R_s)^-1 nu: CI changes the weights, not the evidence.
+double PlainNis(const Eigen::Matrix3d& P, const StackedUpdate& update) {
+  const Eigen::LDLT<Eigen::MatrixXd> S(update.H * P * update.H.transpose() + update.R +
+                                       update.R_shared);
+  return update.nu.dot(S.solve(update.nu));
+}
+
+// A step's peer measurements in split-CI groups: by shared source when `by_source` (in order
+// of arrival; a measurement without a source is a group of its own), else one each, the group
+// with the largest mean shared variance per row first. Every CI update discounts what P
+// already holds, so the least shared evidence goes last.
+std::vector<std::vector<Measurement>> SplitCiGroups(std::span<const Measurement> measurements,
+                                                    bool by_source) {
+  std::vector<std::vector<Measurement>> groups;
+  for (const Measurement& measurement : measurements) {
+    std::vector<Measurement>* into = nullptr;
+    if (by_source && measurement.shared_source) {
+      for (std::vector<Measurement>& group : groups) {
+        const auto& first = group.front().shared_source;
+        if (first && SameSharedSource(*first, *measurement.shared_source)) {
+          into = &group;
+          break;
+        }
+      }
+    }
+    if (into == nullptr) into = &groups.emplace_back();
+    into->push_back(measurement);
+  }
+  const auto shared_per_row = [](const std::vector<Measurement>& group) {
+    double trace = 0.0;
+    Eigen::Index rows = 0;
+    for (const Measurement& member : group) {
+      const Eigen::MatrixXd& shared = member.R_shared.size() > 0 ? member.R_shared : member.R;
+      trace += shared.allFinite() ? shared.trace() : 0.0;
+      rows += shared.rows();
+    }
+    return rows > 0 ? trace / static_cast<double>(rows) : 0.0;
+  };
+  std::vector<std::pair<double, std::vector<Measurement>>> keyed;
+  keyed.reserve(groups.size());
+  for (std::vector<Measurement>& group : groups) {
+    const double key = shared_per_row(group);
+    keyed.emplace_back(key, std::move(group));
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  groups.clear();
+  for (auto& [key, group] : keyed) groups.push_back(std::move(group));
+  return groups;
+}
 
 }  // namespace
 
 PoseEkf::PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma,
                  WheelScaleStates scale_states) {
   assert(std::isfinite(wheel_scale_sigma) && wheel_scale_sigma >= 0.0);
-  has_scale_states_ = wheel_scale_sigma > 0.0;
-  estimate_ = has_scale_states_ && scale_states == WheelScaleStates::kEstimate;
+  scale_states_ = wheel_scale_sigma > 0.0 ? scale_states : WheelScaleStates::kNone;
   P_scale_ = Eigen::Matrix2d::Identity() * wheel_scale_sigma * wheel_scale_sigma;
   Reset(x0, P0);
 }
@@ -92,7 +188,7 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
   assert(x.allFinite());
   assert(IsValidCovariance(P));
   x_ = x;
-  x_[kTheta] = Wrapped(x_[kTheta]);
+  x_[kTheta] = WrapHeading(x_[kTheta]);
   P_ = Symmetrized(P);
   C_.setZero();
 }
@@ -100,44 +196,11 @@ void PoseEkf::Reset(const Pose2& x, const Eigen::Matrix3d& P) {
 void PoseEkf::Restore(const Pose2& x, const AugmentedCovariance& P,
                       const Eigen::Vector2d& wheel_scale) {
   Reset(x, P.topLeftCorner<3, 3>());
-  if (has_scale_states_) C_ = P.topRightCorner<3, 2>();
-  if (estimate_) {
+  if (scale_states_ != WheelScaleStates::kNone) C_ = P.topRightCorner<3, 2>();
+  if (scale_states_ == WheelScaleStates::kEstimate) {
     b_ = wheel_scale;
     P_scale_ = P.bottomRightCorner<2, 2>();
   }
-}
-
-Eigen::MatrixXd PoseEkf::ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S,
-                                   const Eigen::MatrixXd& H) const {
-  if (!estimate_) return Eigen::MatrixXd::Zero(2, H.rows());
-  return S.solve(H * C_).transpose();
-}
-
-void PoseEkf::ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
-                        const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                        const Eigen::VectorXd& nu, const Eigen::Matrix3d& P_prior) {
-  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  x_ += K * nu;
-  x_[kTheta] = Wrapped(x_[kTheta]);
-  if (!has_scale_states_) {
-    P_ = Symmetrized(I_KH * P_prior * I_KH.transpose() + K * R * K.transpose());
-    return;
-  }
-  const Eigen::MatrixXd K_b = ScaleGain(S, H);
-  b_ += K_b * nu;
-  // Over (pose, b): gain [K; K_b], H [H 0], so I - K H = [I - K H, 0; -K_b H, I].
-  const Eigen::Index m = H.rows();
-  Eigen::MatrixXd gain(5, m);
-  gain << K, K_b;
-  AugmentedCovariance prior;
-  prior << P_prior, C_, C_.transpose(), P_scale_;
-  AugmentedCovariance A = AugmentedCovariance::Identity();
-  A.leftCols<3>() -= gain * H;
-  AugmentedCovariance posterior = A * prior * A.transpose() + gain * R * gain.transpose();
-  posterior = 0.5 * (posterior + posterior.transpose()).eval();
-  P_ = posterior.topLeftCorner<3, 3>();
-  C_ = posterior.topRightCorner<3, 2>();
-  P_scale_ = posterior.bottomRightCorner<2, 2>();
 }
 
 AugmentedCovariance PoseEkf::augmented_covariance() const {
@@ -151,293 +214,133 @@ AugmentedCovariance PoseEkf::augmented_covariance() const {
 
 void PoseEkf::Predict(const MotionPrediction& prediction) {
   x_ = prediction.mean;
-  x_[kTheta] = Wrapped(x_[kTheta]);
-  if (has_scale_states_) {
+  x_[kTheta] = WrapHeading(x_[kTheta]);
+  if (scale_states_ != WheelScaleStates::kNone) {
     // [pose; b] = [F B; 0 I] [pose; b] + noise: the augmented F P F^T, expanded by blocks.
     const Eigen::Matrix3d& F = prediction.F;
     const Eigen::Matrix<double, 3, 2>& B = prediction.B;
     const Eigen::Matrix3d FCBt = F * C_ * B.transpose();
-    P_ = Symmetrized(F * P_ * F.transpose() + FCBt + FCBt.transpose() +
-                     B * P_scale_ * B.transpose() + prediction.Q);
+    const Eigen::Matrix3d P = F * P_ * F.transpose() + FCBt + FCBt.transpose() +
+                              B * P_scale_ * B.transpose() + prediction.Q;
+    P_ = Symmetrized(P);
     C_ = F * C_ + B * P_scale_;
   } else {
-    P_ = Symmetrized(prediction.F * P_ * prediction.F.transpose() + prediction.Q);
+    const Eigen::Matrix3d P = prediction.F * P_ * prediction.F.transpose() + prediction.Q;
+    P_ = Symmetrized(P);
   }
+}
+
+Eigen::MatrixXd PoseEkf::ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S,
+                                   const Eigen::MatrixXd& H) const {
+  if (scale_states_ != WheelScaleStates::kEstimate) return Eigen::MatrixXd::Zero(2, H.rows());
+  return S.solve(H * C_).transpose();
+}
+
+void PoseEkf::ApplyUpdate(const StackedUpdate& update, const KalmanGain& gain,
+                          const Eigen::MatrixXd& R, const Eigen::Matrix3d& P_prior) {
+  x_ += gain.K * update.nu;
+  x_[kTheta] = WrapHeading(x_[kTheta]);
+  if (scale_states_ == WheelScaleStates::kNone) {
+    P_ = JosephUpdate(P_prior, gain.K, update.H, R);
+    return;
+  }
+  // Over (pose, b): gain [K; K_b] and H [H 0]; consider states have K_b = 0, so they keep P_b
+  // and get C = (I - K H) C.
+  const Eigen::MatrixXd K_b = ScaleGain(gain.S, update.H);
+  b_ += K_b * update.nu;
+  Eigen::MatrixXd augmented_gain(5, update.H.rows());
+  augmented_gain << gain.K, K_b;
+  AugmentedCovariance prior;
+  prior << P_prior, C_, C_.transpose(), P_scale_;
+  const AugmentedCovariance posterior = JosephUpdate(prior, augmented_gain, update.H, R);
+  P_ = posterior.topLeftCorner<3, 3>();
+  C_ = posterior.topRightCorner<3, 2>();
+  P_scale_ = posterior.bottomRightCorner<2, 2>();
 }
 
 CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
                                   double gate_probability) {
   CorrectionReport report;
+  // (0) Validate, (1) linearise at the prior x, (2) gate each measurement alone on
+  //     d^2 = nu_i^T (H_i P H_i^T + R_i)^-1 nu_i, (3) stack: nu (m), H (m x 3), R block
+  //     diagonal (m x m).
+  const std::optional<StackedUpdate> update = BuildStackedUpdate(
+      measurements, [this](const Measurement& measurement) { return Linearize(measurement, x_); },
+      P_, gate_probability, &report);
+  if (!update) return report;
 
-  // Accepted measurements: innovation nu_i, Jacobian H_i and covariance R_i (all of it taken
-  // as independent of our estimate: R_shared is for split CI).
-  struct Accepted {
-    Eigen::VectorXd nu;
-    Eigen::MatrixXd H;
-    const Eigen::MatrixXd* R;
-  };
-  std::vector<Accepted> accepted;
-  accepted.reserve(measurements.size());
-  Eigen::Index stacked_dim = 0;
-
-  for (const Measurement& measurement : measurements) {
-    // (0) Validate and (1) linearise at the prior x: nu_i = z_i - h_i(x), angles wrapped.
-    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), &measurement.R};
-    if (!Linearize(measurement, x_, &candidate.nu, &candidate.H)) {
-      ++report.rejected_invalid;
-      continue;
-    }
-
-    // (2) Mahalanobis gate on the measurement alone: d^2 = nu_i^T S_i^-1 nu_i,
-    //     S_i = H_i P H_i^T + R_i, against the chi-square quantile of its dimension.
-    if (measurement.gate &&
-        !WithinGate(candidate.nu, candidate.H * P_ * candidate.H.transpose() + measurement.R,
-                    gate_probability)) {
-      ++report.gated;
-      continue;
-    }
-    stacked_dim += candidate.nu.size();
-    accepted.push_back(std::move(candidate));
-  }
-  if (accepted.empty()) return report;
-
-  // (3) Stack: z, h -> nu (m), H (m x 3), R block diagonal (m x m).
-  Eigen::VectorXd nu(stacked_dim);
-  Eigen::MatrixXd H(stacked_dim, 3);
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
-  Eigen::Index row = 0;
-  for (const Accepted& item : accepted) {
-    const Eigen::Index m = item.nu.size();
-    nu.segment(row, m) = item.nu;
-    H.middleRows(row, m) = item.H;
-    R.block(row, row, m, m) = *item.R;
-    row += m;
-  }
-
-  // (4) Innovation covariance S = H P H^T + R and gain K = P H^T S^-1. S is SPD because R is,
-  //     so K^T = S^-1 (H P) is a Cholesky solve; no explicit inverse.
-  const Eigen::MatrixXd PHt = P_ * H.transpose();
-  const Eigen::MatrixXd S = H * PHt + R;
-  const Eigen::LLT<Eigen::MatrixXd> S_llt(S);
-  if (S_llt.info() != Eigen::Success) {
-    // Only reachable with a P that has lost definiteness; refuse rather than corrupt x.
-    report.rejected_invalid += static_cast<int>(accepted.size());
+  // (4) Innovation covariance S = H P H^T + R and gain K = P H^T S^-1, by Cholesky.
+  const std::optional<KalmanGain> gain = ComputeKalmanGain(P_, update->H, update->R);
+  if (!gain) {
+    report.rejected_invalid += update->measurements;
     return report;
   }
-  const Eigen::MatrixXd K = S_llt.solve(PHt.transpose()).transpose();
-  report.nis = nu.dot(S_llt.solve(nu));
+  report.nis = update->nu.dot(gain->S.solve(update->nu));
 
   // (5) State update x = x + K nu, theta wrapped, and the Joseph form
-  //     P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive definite under
-  //     rounding and for any gain, unlike (I - K H) P. With wheel-scale states the same over
-  //     (pose, b), their gain K_b = C^T H^T S^-1 (zero for consider states, which then keep
-  //     P_b and get C = (I - K H) C).
-  ApplyGain(K, S_llt, H, R, nu, P_);
-
-  report.fused = static_cast<int>(accepted.size());
+  //     P = (I - K H) P (I - K H)^T + K R K^T; with wheel-scale states the same over (pose, b).
+  ApplyUpdate(*update, *gain, update->R, P_);
+  report.fused = update->measurements;
   return report;
-}
-
-CorrectionReport PoseEkf::CorrectCovarianceIntersection(const Measurement& measurement,
-                                                        double gate_probability) {
-  return CorrectCovarianceIntersection(std::span<const Measurement>(&measurement, 1),
-                                       gate_probability);
-}
-
-CorrectionReport PoseEkf::CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                        double gate_probability) {
-  return SplitCovarianceIntersection(group, gate_probability, CiOptions(), /*one_source=*/true);
 }
 
 CorrectionReport PoseEkf::SplitCovarianceIntersection(std::span<const Measurement> group,
-                                                      double gate_probability,
-                                                      const CiOptions& options,
-                                                      bool one_source) {
+                                                      double gate_probability, double rho) {
   CorrectionReport report;
-  if (!(options.correlation_bound >= 0.0 && options.correlation_bound <= 1.0)) {
-    report.rejected_invalid = static_cast<int>(group.size());  // no bound to fuse them with
-    return report;
-  }
-  const bool joint = group.size() > 1 && one_source;
-  const Measurement::SharedSource* source = nullptr;
-  struct Accepted {
-    Eigen::VectorXd nu;
-    Eigen::MatrixXd H;
-    Eigen::MatrixXd R_shared;
-    const Measurement* measurement;
-  };
-  std::vector<Accepted> accepted;
-  accepted.reserve(group.size());
-  Eigen::Index stacked_dim = 0;
-  for (const Measurement& measurement : group) {
-    // (0) Validate and (1) linearise at the prior, as in Correct(); the split must be a split:
-    //     R_shared symmetric and no larger than R (R - R_shared is a sensor's covariance).
-    Accepted candidate{Eigen::VectorXd(), Eigen::MatrixXd(), Eigen::MatrixXd(), &measurement};
-    if (!Linearize(measurement, x_, &candidate.nu, &candidate.H)) {
-      ++report.rejected_invalid;
-      continue;
-    }
-    const Eigen::Index m = candidate.nu.size();
-    const auto& shared = measurement.shared_source;
-    const bool has_source = shared && shared->jacobian.rows() == m &&
-                            shared->jacobian.cols() == 3 && shared->jacobian.allFinite() &&
-                            shared->covariance.allFinite() && shared->pose.allFinite();
-    if ((shared && !has_source) ||
-        (joint && (!has_source || (source != nullptr && !SameSource(*source, *shared))))) {
-      ++report.rejected_invalid;  // malformed, or no known cross-correlation with the group
-      continue;
-    }
-    if (measurement.R_shared.size() == 0) {
-      candidate.R_shared = Eigen::MatrixXd::Zero(m, m);  // all of R is the sensor's own
-    } else if (measurement.R_shared.rows() == m && measurement.R_shared.cols() == m &&
-               IsSplitOf(measurement.R_shared, measurement.R)) {
-      candidate.R_shared = measurement.R_shared;
-    } else {
-      ++report.rejected_invalid;
-      continue;
-    }
-    // (2) Gate on the plain innovation covariance: CI changes the weights, not the evidence.
-    if (measurement.gate &&
-        !WithinGate(candidate.nu, candidate.H * P_ * candidate.H.transpose() + measurement.R,
-                    gate_probability)) {
-      ++report.gated;
-      continue;
-    }
-    if (joint && source == nullptr) source = &*shared;
-    stacked_dim += m;
-    accepted.push_back(std::move(candidate));
-  }
-  if (accepted.empty()) return report;
-
-  // (3) Stack nu, H; the independent noise R_i block diagonal; the shared part R_s: each
-  //     member's own R_shared on the diagonal, and J_a P_o J_b^T between two members that
-  //     carry the same source (one peer estimate by two routes). Different sources are taken
-  //     as uncorrelated with each other; only their correlation with us is unknown.
-  Eigen::VectorXd nu(stacked_dim);
-  Eigen::MatrixXd H(stacked_dim, 3);
-  Eigen::MatrixXd R_independent = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
-  Eigen::MatrixXd R_shared = Eigen::MatrixXd::Zero(stacked_dim, stacked_dim);
-  Eigen::Index row = 0;
-  for (const Accepted& a : accepted) {
-    const Eigen::Index m = a.nu.size();
-    nu.segment(row, m) = a.nu;
-    H.middleRows(row, m) = a.H;
-    R_independent.block(row, row, m, m) = a.measurement->R - a.R_shared;
-    R_shared.block(row, row, m, m) = a.R_shared;
-    const auto& source_a = a.measurement->shared_source;
-    Eigen::Index column = 0;
-    for (const Accepted& b : accepted) {
-      const auto& source_b = b.measurement->shared_source;
-      if (&a != &b && source_a && source_b && SameSource(*source_a, *source_b)) {
-        R_shared.block(row, column, m, b.nu.size()) =
-            source_a->jacobian * source_a->covariance * source_b->jacobian.transpose();
-      }
-      column += b.nu.size();
-    }
-    row += m;
-  }
-
-  // (4) Split CI: our P and the shared part are weighed, the independent noise is not:
-  //     P(omega) = P / omega, R(omega) = R_i + R_s / (1 - omega); omega minimises
-  //     trace((omega P^-1 + H^T R(omega)^-1 H)^-1). With a correlation bound rho < 1 the
-  //     factors are 1 + rho (1 - omega) / omega and 1 + rho omega / (1 - omega) (CiOptions).
-  const double rho = options.correlation_bound;
-  const auto prior_factor = [rho](double omega) { return 1.0 + rho * (1.0 - omega) / omega; };
-  const auto shared_factor = [rho](double omega) { return 1.0 + rho * omega / (1.0 - omega); };
-  const auto inflated_R = [&](double omega) -> Eigen::MatrixXd {
-    return R_independent + shared_factor(omega) * R_shared;
-  };
+  // (0)-(3) as in Correct(), and the split validated: R_shared a split of R, the source (if
+  //     any) well formed. Stacked, R is the independent noise R_i; R_s holds each member's
+  //     R_shared and J_a P_o J_b^T between two members that carry one source.
+  const std::optional<StackedUpdate> update = BuildStackedUpdate(
+      group,
+      [this](const Measurement& measurement) {
+        std::optional<LinearizedRows> rows = Linearize(measurement, x_);
+        if (rows && !AttachSharedPart(measurement, &*rows)) rows.reset();
+        return rows;
+      },
+      P_, gate_probability, &report);
+  if (!update) return report;
   const Eigen::LLT<Eigen::Matrix3d> P_llt(P_);
   if (P_llt.info() != Eigen::Success) {
-    report.rejected_invalid += static_cast<int>(accepted.size());
+    report.rejected_invalid += update->measurements;
     return report;
   }
-  const auto inflated_P = [&](double omega) -> Eigen::Matrix3d {
-    return prior_factor(omega) * P_;
-  };
-  const auto fused_trace = [&](double omega) {
-    const Eigen::LLT<Eigen::MatrixXd> R_llt(inflated_R(omega));
-    if (R_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-    const Eigen::LLT<Eigen::Matrix3d> prior_llt(inflated_P(omega));
-    if (prior_llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-    const Eigen::Matrix3d info = prior_llt.solve(Eigen::Matrix3d::Identity()) +
-                                 H.transpose() * R_llt.solve(H);
-    const Eigen::LLT<Eigen::Matrix3d> llt(info);
-    if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-    return llt.solve(Eigen::Matrix3d::Identity()).trace();
-  };
-  const double omega = MinimizeUnimodal(fused_trace, kMinOmega, 1.0 - kMinOmega, kOmegaTolerance);
 
-  // (5) The CI update is a Kalman update with the inflated prior and measurement covariances;
-  //     state and Joseph form as in Correct().
-  const Eigen::Matrix3d P_ci = inflated_P(omega);
-  const Eigen::MatrixXd R_ci = inflated_R(omega);
-  const Eigen::MatrixXd PHt = P_ci * H.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> S_ci(H * PHt + R_ci);
-  if (S_ci.info() != Eigen::Success) {
-    report.rejected_invalid += static_cast<int>(accepted.size());
+  // (4) The weight: omega minimising the fused trace, P and R_s inflated by it.
+  const SplitCiInflation inflation{P_, *update, rho};
+  const double omega = inflation.BestOmega();
+  const Eigen::Matrix3d P_ci = inflation.Prior(omega);
+  const Eigen::MatrixXd R_ci = inflation.Noise(omega);
+
+  // (5) A Kalman update with the inflated prior and noise; state and Joseph form as in
+  //     Correct(). Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b]
+  //     holds when the peer's error is uncorrelated with our wheels' scale errors (see the
+  //     class comment).
+  const std::optional<KalmanGain> gain = ComputeKalmanGain(P_ci, update->H, R_ci);
+  if (!gain) {
+    report.rejected_invalid += update->measurements;
     return report;
   }
-  const Eigen::MatrixXd K = S_ci.solve(PHt.transpose()).transpose();
-  const Eigen::LDLT<Eigen::MatrixXd> S_plain(H * P_ * H.transpose() + R_independent + R_shared);
-  report.nis = nu.dot(S_plain.solve(nu));
-  // Only the pose block was inflated: the augmented bound [P_ci C; C^T P_b] holds when the
-  // peer's error is uncorrelated with our wheels' scale errors (see the class comment).
-  ApplyGain(K, S_ci, H, R_ci, nu, P_ci);
-  report.fused = static_cast<int>(accepted.size());
+  report.nis = PlainNis(P_, *update);
+  ApplyUpdate(*update, *gain, R_ci, P_ci);
+  report.fused = update->measurements;
   return report;
 }
 
-CorrectionReport PoseEkf::CorrectPeersCovarianceIntersection(
-    std::span<const Measurement> measurements, double gate_probability,
-    const CiOptions& options) {
+CorrectionReport PoseEkf::CorrectBySplitCi(std::span<const Measurement> measurements,
+                                           double gate_probability, const CiOptions& options) {
+  const double rho = options.correlation_bound;
+  if (!(rho >= 0.0 && rho <= 1.0)) {
+    CorrectionReport refused;  // no bound to fuse them with
+    refused.rejected_invalid = static_cast<int>(measurements.size());
+    return refused;
+  }
   if (options.one_weight_per_step) {
-    return SplitCovarianceIntersection(measurements, gate_probability, options,
-                                       /*one_source=*/false);
+    return SplitCovarianceIntersection(measurements, gate_probability, rho);
   }
-  // Otherwise: group by source in arrival order; a measurement without one is a group of its
-  // own.
-  struct Group {
-    std::vector<Measurement> members;
-    double shared_per_row = 0.0;  // mean shared variance per measurement row: the sort key
-  };
-  std::vector<Group> groups;
-  for (const Measurement& measurement : measurements) {
-    Group* into = nullptr;
-    if (options.joint_per_source && measurement.shared_source) {
-      for (Group& group : groups) {
-        const auto& first = group.members.front().shared_source;
-        if (first && SameSource(*first, *measurement.shared_source)) {
-          into = &group;
-          break;
-        }
-      }
-    }
-    if (into == nullptr) into = &groups.emplace_back();
-    into->members.push_back(measurement);
-  }
-  for (Group& group : groups) {
-    double trace = 0.0;
-    Eigen::Index rows = 0;
-    for (const Measurement& member : group.members) {
-      const Eigen::MatrixXd& shared = member.R_shared.size() > 0 ? member.R_shared : member.R;
-      trace += shared.allFinite() ? shared.trace() : 0.0;
-      rows += shared.rows();
-    }
-    group.shared_per_row = rows > 0 ? trace / static_cast<double>(rows) : 0.0;
-  }
-  // Every CI update discounts what P already holds, so the least shared evidence goes last.
-  std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
-    return a.shared_per_row > b.shared_per_row;
-  });
   CorrectionReport total;
-  for (const Group& group : groups) {
-    const CorrectionReport report = SplitCovarianceIntersection(group.members, gate_probability,
-                                                                options, /*one_source=*/true);
-    total.fused += report.fused;
-    total.gated += report.gated;
-    total.rejected_invalid += report.rejected_invalid;
-    total.nis += report.nis;
+  for (const std::vector<Measurement>& group :
+       SplitCiGroups(measurements, options.joint_per_source)) {
+    total += SplitCovarianceIntersection(group, gate_probability, rho);
   }
   return total;
 }

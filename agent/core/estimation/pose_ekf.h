@@ -6,24 +6,14 @@
 
 #include "agent/core/estimation/measurement.h"
 #include "agent/core/estimation/motion_model.h"
+#include "agent/core/estimation/stacked_update.h"
 #include "agent/core/estimation/wheel_scale.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::estimation {
 
-// What one Correct() did with its batch.
-struct CorrectionReport {
-  int fused = 0;             // measurements stacked into the update
-  int gated = 0;             // failed the chi-square gate, skipped
-  int rejected_invalid = 0;  // non-finite, inconsistent dimensions or R not SPD, skipped
-  // Normalised innovation squared of the stacked update (CI per measurement: the sum of its
-  // updates' NIS).
-  double nis = 0;
-};
-
 // How split CI groups a step's peer measurements and what it assumes of their correlation
-// with us. The defaults are split CI per measurement, safe whatever the correlation; each
-// option is measured in the README ("Results: the real swarm").
+// with us. The defaults are split CI per measurement, safe whatever the correlation.
 struct CiOptions {
   // Fuse the measurements carrying one peer estimate (Measurement::shared_source) jointly,
   // one omega; otherwise one update, one omega per measurement.
@@ -50,7 +40,8 @@ using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 
 // Extended Kalman filter on the planar pose (x [m], y [m], theta [rad]).
 //
-// With `wheel_scale_sigma` > 0 it also carries the two Schmidt consider states of its
+// With `wheel_scale_sigma` > 0 and WheelScaleStates::kConsider it also carries the two Schmidt
+// consider states of its
 // JointPoseEkf counterpart: the left and right wheel-scale errors b (ground travel = encoder
 // travel * (1 + b), b ~ N(0, sigma^2), constant). They are never estimated (zero gain rows,
 // mean 0), so the pose estimate and the 3x3 covariance() stay what peers need; but their
@@ -59,7 +50,7 @@ using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 // block: the shared part of a peer measurement is taken as uncorrelated with our wheels. That
 // is an assumption, not a bound: a peer's estimate holds our past pose error, which is
 // correlated with b once we drive, so C and P_b may come out tighter than a rigorous bound
-// (which inflates the whole 5x5; measured more conservative still, see the README).
+// (which inflates the whole 5x5, and measured more conservative still).
 //
 // With WheelScaleStates::kEstimate the same two states are estimated instead: they get their
 // gain rows (b += K_b nu, the 5x5 Joseph form) and the odometry is integrated with the
@@ -67,8 +58,8 @@ using AugmentedCovariance = Eigen::Matrix<double, 5, 5>;
 // observes b_right - b_left while driving and both while turning; fixes and peers the rest.
 class PoseEkf {
  public:
-  // `P0` must be symmetric positive definite, `x0` finite, `wheel_scale_sigma` >= 0 (0: no
-  // wheel-scale states, whatever `scale_states` says).
+  // `P0` must be symmetric positive definite, `x0` finite, `wheel_scale_sigma` >= 0: the
+  // states' prior (1 sigma). With 0 or kNone the filter has no wheel-scale states.
   PoseEkf(const Pose2& x0, const Eigen::Matrix3d& P0, double wheel_scale_sigma = 0.0,
           WheelScaleStates scale_states = WheelScaleStates::kConsider);
 
@@ -77,39 +68,31 @@ class PoseEkf {
   // estimated states, with wheel_scale() as PredictMotion's `wheel_scale_error`.
   void Predict(const MotionPrediction& prediction);
 
-  // The greedy step: fuses every valid, gate-passing measurement in one stacked update,
-  // all linearised at the same prior. Bad measurements are counted, never fused.
-  // `gate_probability` in (0, 1]; 1 disables gating.
+  // The Kalman correction, taking every measurement's R as independent of our estimate
+  // (R_shared ignored): fuses every valid, gate-passing measurement of `measurements` in one
+  // stacked update, all linearised at the same prior. Bad measurements are counted, never
+  // fused. `gate_probability` in (0, 1]; 1 disables gating.
   CorrectionReport Correct(std::span<const Measurement> measurements,
                            double gate_probability = 0.99);
 
-  // Split covariance intersection with one measurement whose shared part R_shared may be
+  // Split covariance intersection for measurements whose shared part R_shared may be
   // correlated with our estimate in an unknown way (a peer's estimate that may already hold
   // our own information), while R - R_shared is independent sensor noise: fuses
   // omega P^-1 + H^T (R - R_shared + R_shared / (1 - omega))^-1 H, omega in (0, 1) minimising
-  // the trace of the result. Consistent whatever the correlation; gated like Correct().
-  CorrectionReport CorrectCovarianceIntersection(const Measurement& measurement,
-                                                 double gate_probability = 0.99);
-
-  // The same for a group of measurements that all carry ONE shared source
-  // (Measurement::shared_source, equal for all): one omega for the group, the source's error
-  // stacked with its cross-correlations J_i P_o J_j^T, the sensors' noises independent.
-  // Each member is gated on its own; members without that source are refused as invalid.
-  CorrectionReport CorrectCovarianceIntersection(std::span<const Measurement> group,
-                                                 double gate_probability = 0.99);
-
-  // A step's peer measurements by split CI, one update per measurement (or per source, or one
-  // for the step, see CiOptions), those with the largest shared uncertainty first, so that
-  // the cleanest evidence (a beacon's) is fused last and not discounted by the updates after
-  // it.
-  CorrectionReport CorrectPeersCovarianceIntersection(std::span<const Measurement> measurements,
-                                                      double gate_probability = 0.99,
-                                                      const CiOptions& options = CiOptions());
+  // the trace of the result (with options.correlation_bound < 1, the bounded inflation
+  // CiOptions describes). Consistent whatever the correlation. By default one update per
+  // measurement (or per source, or one for the batch, see CiOptions), those with the largest
+  // shared uncertainty first, so that the cleanest evidence (a beacon's) is fused last and not
+  // discounted by the updates after it. Each measurement is gated on its own as in Correct();
+  // a split that is not one (R_shared not within R) or a malformed shared source is refused
+  // as invalid, as is every measurement when correlation_bound is outside [0, 1].
+  CorrectionReport CorrectBySplitCi(std::span<const Measurement> measurements,
+                                    double gate_probability = 0.99,
+                                    const CiOptions& options = CiOptions());
 
   const Pose2& state() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
-  bool has_wheel_scale_states() const { return has_scale_states_; }
-  bool estimates_wheel_scale() const { return estimate_; }
+  WheelScaleStates wheel_scale_states() const { return scale_states_; }
   // The estimate of (b_left, b_right); zero unless they are estimated.
   const Eigen::Vector2d& wheel_scale() const { return b_; }
   // Cross-covariance of the pose with (b_left, b_right); zero without wheel-scale states.
@@ -125,25 +108,22 @@ class PoseEkf {
                const Eigen::Vector2d& wheel_scale = Eigen::Vector2d::Zero());
 
  private:
-  // Split CI over `group` (with options' correlation_bound); with
-  // `one_source` every member must carry the same shared source.
+  // One split-CI update for all of `group` with correlation bound `rho` in [0, 1]; rows of
+  // one shared source are fused with their cross-correlation.
   CorrectionReport SplitCovarianceIntersection(std::span<const Measurement> group,
-                                               double gate_probability, const CiOptions& options,
-                                               bool one_source);
+                                               double gate_probability, double rho);
   // The wheel-scale states' gain C^T H^T S^-1 (2 x m) for an innovation covariance S; zero
   // unless they are estimated.
   Eigen::MatrixXd ScaleGain(const Eigen::LLT<Eigen::MatrixXd>& S, const Eigen::MatrixXd& H) const;
   // x += K nu (b += K_b nu when estimated) and the Joseph form from the pose prior `P_prior`
-  // (CI-inflated or not; with wheel-scale states over (pose, b), C and P_b as they are) and R,
-  // for the innovation covariance S the gain came from.
-  void ApplyGain(const Eigen::MatrixXd& K, const Eigen::LLT<Eigen::MatrixXd>& S,
-                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& R, const Eigen::VectorXd& nu,
-                 const Eigen::Matrix3d& P_prior);
+  // (CI-inflated or not; with wheel-scale states over (pose, b), C and P_b as they are) and
+  // `R`, the noise `gain` was computed with.
+  void ApplyUpdate(const StackedUpdate& update, const KalmanGain& gain, const Eigen::MatrixXd& R,
+                   const Eigen::Matrix3d& P_prior);
 
   Pose2 x_;
   Eigen::Matrix3d P_;
-  bool has_scale_states_ = false;  // has wheel-scale states (considered or estimated)
-  bool estimate_ = false;  // ... and estimates them
+  WheelScaleStates scale_states_ = WheelScaleStates::kNone;
   Eigen::Vector2d b_ = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> C_ = Eigen::Matrix<double, 3, 2>::Zero();
   Eigen::Matrix2d P_scale_ = Eigen::Matrix2d::Zero();  // covariance of b (the prior if considered)

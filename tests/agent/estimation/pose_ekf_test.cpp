@@ -290,7 +290,7 @@ TEST(PoseEkf, ConsiderStatesAreNotUpdatedAndTheirCrossCovarianceIs) {
   sighting.other_pose = Pose2(ekf.state()[kX] + 2.0, ekf.state()[kY], 0.0);
   sighting.other_covariance = Eigen::Matrix3d::Identity() * 1e-3;
   const Measurement peer = MakeDetectorSideMeasurement(sighting, ekf.state(), "we_saw_peer");
-  ASSERT_EQ(ekf.CorrectCovarianceIntersection(peer, 1.0).fused, 1);
+  ASSERT_EQ(ekf.CorrectBySplitCi(std::span(&peer, 1), 1.0).fused, 1);
   const Eigen::Matrix2d after_ci_scale = ekf.augmented_covariance().bottomRightCorner<2, 2>();
   EXPECT_EQ(after_ci_scale, prior_scale);
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<AugmentedCovariance>(ekf.augmented_covariance())
@@ -391,7 +391,7 @@ ScaleRun DriveOnScaledWheels(WheelScaleStates states, Path path, int steps, int 
   noise.scale_sigma = 0.0;  // the states carry the bias
   Pose2 truth = Pose2::Zero();
   PoseEkf ekf(truth, Eigen::Matrix3d::Identity() * 1e-6, kScaleSigma, states);
-  EXPECT_EQ(ekf.estimates_wheel_scale(), states == WheelScaleStates::kEstimate);
+  EXPECT_EQ(ekf.wheel_scale_states(), states);
   double squared_error_sum = 0.0;
   int samples = 0;
   for (int step = 1; step <= steps; ++step) {
@@ -505,9 +505,9 @@ TEST(PoseEkf, OneWeightPerStepWithOnePeerIsThePerMeasurementUpdate) {
   const std::vector<Measurement> one = {
       MakeDetectorSideMeasurement(sighting, prior.state(), "we_saw_peer")};
   PoseEkf per_measurement = prior, per_step = prior;
-  ASSERT_EQ(per_measurement.CorrectPeersCovarianceIntersection(one, 1.0).fused, 1);
+  ASSERT_EQ(per_measurement.CorrectBySplitCi(one, 1.0).fused, 1);
   ASSERT_EQ(
-      per_step.CorrectPeersCovarianceIntersection(one, 1.0, {.one_weight_per_step = true}).fused,
+      per_step.CorrectBySplitCi(one, 1.0, {.one_weight_per_step = true}).fused,
       1);
   EXPECT_LT((per_step.state() - per_measurement.state()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((per_step.augmented_covariance() - per_measurement.augmented_covariance())
@@ -551,7 +551,7 @@ TEST(PoseEkf, OneWeightPerStepWithTwoPeersIsConsistent) {
         MakeDetectorSideMeasurement(sighting(a_true, a), us, "we_saw_a"),
         MakeDetectorSideMeasurement(sighting(b_true, b), us, "we_saw_b")};
     PoseEkf one_weight(us, P_us), naive(us, P_us);
-    ASSERT_EQ(one_weight.CorrectPeersCovarianceIntersection(two, 1.0, {.one_weight_per_step = true})
+    ASSERT_EQ(one_weight.CorrectBySplitCi(two, 1.0, {.one_weight_per_step = true})
                   .fused,
               2);
     ASSERT_EQ(naive.Correct(two, 1.0).fused, 2);
@@ -587,7 +587,7 @@ TEST(PoseEkf, CorrelationBoundZeroIsTheNaiveUpdate) {
       CorrelatedFix(prior.state().head<2>() + Eigen::Vector2d(0.04, -0.03), 0.01)};
   PoseEkf naive = prior, bounded = prior;
   ASSERT_EQ(naive.Correct(one, 1.0).fused, 1);
-  ASSERT_EQ(bounded.CorrectPeersCovarianceIntersection(one, 1.0, {.correlation_bound = 0.0}).fused,
+  ASSERT_EQ(bounded.CorrectBySplitCi(one, 1.0, {.correlation_bound = 0.0}).fused,
             1);
   EXPECT_LT((bounded.state() - naive.state()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((bounded.augmented_covariance() - naive.augmented_covariance()).cwiseAbs().maxCoeff(),
@@ -601,7 +601,7 @@ TEST(PoseEkf, CorrelationBoundOutsideZeroOneIsRejected) {
   for (const double rho : {-0.1, 1.5, std::nan("")}) {
     PoseEkf ekf = prior;
     const CorrectionReport report =
-        ekf.CorrectPeersCovarianceIntersection(one, 1.0, {.correlation_bound = rho});
+        ekf.CorrectBySplitCi(one, 1.0, {.correlation_bound = rho});
     EXPECT_EQ(report.rejected_invalid, 1) << rho;
     EXPECT_EQ(report.fused, 0) << rho;
     EXPECT_TRUE(ekf.augmented_covariance().isApprox(prior.augmented_covariance())) << rho;
@@ -628,8 +628,8 @@ TEST(PoseEkf, CorrelationBoundThatHoldsIsConsistentAndTighterThanCi) {
     const std::vector<Measurement> fix = {
         CorrelatedFix(truth.head<2>() + e_shared + L_i * draw(2), kShared)};
     PoseEkf ci(truth + e, P), bounded(truth + e, P), naive(truth + e, P);
-    ASSERT_EQ(ci.CorrectPeersCovarianceIntersection(fix, 1.0).fused, 1);
-    ASSERT_EQ(bounded.CorrectPeersCovarianceIntersection(fix, 1.0, {.correlation_bound = kRho})
+    ASSERT_EQ(ci.CorrectBySplitCi(fix, 1.0).fused, 1);
+    ASSERT_EQ(bounded.CorrectBySplitCi(fix, 1.0, {.correlation_bound = kRho})
                   .fused,
               1);
     ASSERT_EQ(naive.Correct(fix, 1.0).fused, 1);
@@ -671,11 +671,85 @@ TEST(PoseEkf, MalformedSharedPartsAreRejectedNotFused) {
   for (const CiOptions options :
        {CiOptions{}, CiOptions{.joint_per_source = true}, CiOptions{.one_weight_per_step = true}}) {
     PoseEkf ci = prior;
-    const CorrectionReport report = ci.CorrectPeersCovarianceIntersection(bad, 1.0, options);
+    const CorrectionReport report = ci.CorrectBySplitCi(bad, 1.0, options);
     EXPECT_EQ(report.rejected_invalid, 3);
     EXPECT_EQ(report.fused, 0);
     EXPECT_TRUE(ci.augmented_covariance().isApprox(prior.augmented_covariance()));
   }
+}
+
+
+// --- Split CI with all of R shared: covariance intersection of two estimates -----------------
+
+// A pose fix whose error may be correlated with ours in any way: all of R is shared.
+Measurement EchoFix(const Pose2& z, const Eigen::Matrix3d& R) {
+  Measurement m = MakePoseFix(z, R, "echo");
+  m.R_shared = m.R;
+  m.gate = false;
+  return m;
+}
+
+// The gain split CI applies to a fix with covariance R from a prior with covariance P: omega
+// depends on P and R alone and the update is linear in (x, z), so column j of K is the step
+// from x = 0 towards z = s e_j, over s.
+Eigen::Matrix3d SplitCiGain(const Eigen::Matrix3d& P, const Eigen::Matrix3d& R) {
+  constexpr double kStep = 1e-2;
+  Eigen::Matrix3d K;
+  for (int j = 0; j < 3; ++j) {
+    PoseEkf ekf(Pose2::Zero(), P);
+    const Measurement m = EchoFix(kStep * Pose2::Unit(j), R);
+    EXPECT_EQ(ekf.CorrectBySplitCi(std::span(&m, 1), 1.0).fused, 1);
+    K.col(j) = ekf.state() / kStep;
+  }
+  return K;
+}
+
+// Our error and the fix's come from the same noise w ~ N(0, I): e = L_a w, e_fix = L_b w.
+// The fused estimate's error (I - K) e + K e_fix then has covariance M M^T with
+// M = (I - K) L_a + K L_b, which the filter's P must cover.
+TEST(PoseEkf, SplitCiWithAllOfRSharedCoversAnyFullCorrelation) {
+  std::srand(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix3d L_a = Eigen::Matrix3d::Random() + 2.0 * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d L_b = Eigen::Matrix3d::Random() + 2.0 * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d A = 0.01 * L_a * L_a.transpose();
+    const Eigen::Matrix3d B = 0.01 * L_b * L_b.transpose();
+    PoseEkf ekf(Pose2(0.1, -0.2, 0.3), A);
+    const Measurement m = EchoFix(Pose2(0.15, -0.1, 0.25), B);
+    ASSERT_EQ(ekf.CorrectBySplitCi(std::span(&m, 1), 1.0).fused, 1) << "trial " << trial;
+    const Eigen::Matrix3d K = SplitCiGain(A, B);
+    const Eigen::Matrix3d M = (Eigen::Matrix3d::Identity() - K) * 0.1 * L_a + K * 0.1 * L_b;
+    EXPECT_GE(MinEigenvalue(ekf.covariance() - M * M.transpose()), -1e-9) << "trial " << trial;
+    // Never clearly worse than the better input (omega stops 1e-4 short of the ends).
+    EXPECT_LE(ekf.covariance().trace(), std::min(A.trace(), B.trace()) * (1.0 + 1e-3))
+        << "trial " << trial;
+  }
+}
+
+// Mirror-image estimates, diag(1, 4) and diag(4, 1) in (x, y), with a heading so certain that it
+// barely enters the trace: omega 1/2, P = (0.5 A^-1 + 0.5 B^-1)^-1 = 1.6 I, and the mean
+// midway in information, (0.8, 0.8). Naive fusion would claim 0.8 I.
+TEST(PoseEkf, SplitCiOfMirrorEstimatesWeighsThemEqually) {
+  const Eigen::Matrix3d A = Eigen::Vector3d(1.0, 4.0, 1e-8).asDiagonal();
+  PoseEkf ekf(Pose2(1.0, 0.0, 0.0), A);
+  Measurement m = MakePositionFix(Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(4.0, 1.0).asDiagonal(),
+                                  "mirror");
+  m.R_shared = m.R;
+  m.gate = false;
+  ASSERT_EQ(ekf.CorrectBySplitCi(std::span(&m, 1), 1.0).fused, 1);
+  const Eigen::Matrix2d P_xy = ekf.covariance().topLeftCorner<2, 2>();
+  EXPECT_LT((P_xy - 1.6 * Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((ekf.state().head<2>() - Eigen::Vector2d(0.8, 0.8)).cwiseAbs().maxCoeff(), 2e-3);
+}
+
+// A fix 10^4 times less certain than us: CI keeps (nearly) our estimate and covariance.
+TEST(PoseEkf, SplitCiWithADominantPriorKeepsIt) {
+  const Eigen::Matrix3d A = 0.01 * Eigen::Matrix3d::Identity();
+  PoseEkf ekf(Pose2(1.0, 1.0, 0.0), A);
+  const Measurement m = EchoFix(Pose2(5.0, 5.0, 0.0), 100.0 * Eigen::Matrix3d::Identity());
+  ASSERT_EQ(ekf.CorrectBySplitCi(std::span(&m, 1), 1.0).fused, 1);
+  EXPECT_LE(ekf.covariance().trace(), A.trace() * (1.0 + 1e-3));
+  EXPECT_LT((ekf.state() - Pose2(1.0, 1.0, 0.0)).norm(), 1e-3);
 }
 
 }  // namespace

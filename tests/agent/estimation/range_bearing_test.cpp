@@ -97,7 +97,7 @@ TEST(RangeBearing, OutlierIsGatedAndCounted) {
   EXPECT_EQ(report.gated, 1);
   EXPECT_EQ(report.fused, 0);
   EXPECT_TRUE(ekf.state().isApprox(truth));
-  EXPECT_EQ(ekf.CorrectCovarianceIntersection(outlier).gated, 1);
+  EXPECT_EQ(ekf.CorrectBySplitCi(std::span<const Measurement>(&outlier, 1)).gated, 1);
 }
 
 TEST(RangeBearing, NonFiniteSenderIsRejectedNotFused) {
@@ -107,7 +107,7 @@ TEST(RangeBearing, NonFiniteSenderIsRejectedNotFused) {
   input.other_pose[0] = std::nan("");
   const Measurement forged = MakeTargetSideMeasurement(input, truth, "p");
   EXPECT_EQ(ekf.Correct(std::span<const Measurement>(&forged, 1)).rejected_invalid, 1);
-  EXPECT_EQ(ekf.CorrectCovarianceIntersection(forged).rejected_invalid, 1);
+  EXPECT_EQ(ekf.CorrectBySplitCi(std::span<const Measurement>(&forged, 1)).rejected_invalid, 1);
   EXPECT_TRUE(ekf.state().allFinite());
 }
 
@@ -126,7 +126,7 @@ TEST(CovarianceIntersectionUpdate, StaysConsistentWhenThePeerEchoesUs) {
   for (int round = 0; round < 10; ++round) {
     const Measurement m = echo();
     naive.Correct(std::span<const Measurement>(&m, 1));
-    ci.CorrectCovarianceIntersection(m);
+    ci.CorrectBySplitCi(std::span<const Measurement>(&m, 1));
   }
   // The true error covariance is still P: nothing independent was ever measured.
   EXPECT_LT(naive.covariance()(0, 0), 0.1 * P(0, 0));
@@ -139,7 +139,7 @@ TEST(CovarianceIntersectionUpdate, IndependentSensorNoiseStillInforms) {
   Measurement m = MakePositionFix(Eigen::Vector2d(0.01, 0.0), Eigen::Matrix2d::Identity() * 4e-4, "fix");
   m.R_shared = Eigen::Matrix2d::Identity() * 1e-6;  // almost all independent
   PoseEkf ci(estimate, P);
-  EXPECT_EQ(ci.CorrectCovarianceIntersection(m).fused, 1);
+  EXPECT_EQ(ci.CorrectBySplitCi(std::span<const Measurement>(&m, 1)).fused, 1);
   EXPECT_LT(ci.covariance()(0, 0), 0.05 * P(0, 0));
 }
 
@@ -172,7 +172,7 @@ TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
                                            MakeDetectorSideMeasurement(we_saw, us, "we_saw")};
     PoseEkf ci(us, P_us), naive(us, P_us);
     const CorrectionReport report =
-        ci.CorrectPeersCovarianceIntersection(both, 1.0, {.joint_per_source = true});
+        ci.CorrectBySplitCi(both, 1.0, {.joint_per_source = true});
     ASSERT_EQ(report.fused, 2);
     naive.Correct(both, 1.0);
     ci_sum += testing::PoseNees(ci, us_true);
@@ -183,22 +183,25 @@ TEST(CovarianceIntersectionUpdate, OnePeerByTwoRoutesIsOneConsistentUpdate) {
   EXPECT_GT(naive_sum / kTrials, 3.5);
 }
 
-TEST(CovarianceIntersectionUpdate, GroupOfDifferentSourcesIsRefused) {
+// Two peers' estimates: grouping by source makes two groups of one, which is split CI per
+// measurement to the bit.
+TEST(CovarianceIntersectionUpdate, DifferentSourcesAreSeparateUpdates) {
   const Pose2 us(0.0, 0.0, 0.0);
   const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() * 0.01;
   const Eigen::Matrix2d R = Eigen::Vector2d(4e-4, 1e-4).asDiagonal();
   const Pose2 a(2.0, 0.0, 0.0), b(0.0, 2.0, 0.0);
   const std::vector<Measurement> mixed = {
-      MakeDetectorSideMeasurement({H(us, a), R, a, P}, us, "a"),
-      MakeDetectorSideMeasurement({H(us, b), R, b, P}, us, "b")};
-  PoseEkf ekf(us, P);
-  const CorrectionReport report = ekf.CorrectCovarianceIntersection(mixed);
-  EXPECT_EQ(report.fused, 1);
-  EXPECT_EQ(report.rejected_invalid, 1);
-  // Sorted into groups by source, both are fused, one update each.
-  PoseEkf grouped(us, P);
-  EXPECT_EQ(grouped.CorrectPeersCovarianceIntersection(mixed, 0.99, {.joint_per_source = true}).fused,
-            2);
+      MakeDetectorSideMeasurement({H(us, a) + Eigen::Vector2d(0.03, 0.0), R, a, P}, us, "a"),
+      MakeDetectorSideMeasurement({H(us, b), R, b, P * 2.0}, us, "b")};
+  PoseEkf grouped(us, P), per_measurement(us, P);
+  const CorrectionReport report =
+      grouped.CorrectBySplitCi(mixed, 0.99, {.joint_per_source = true});
+  EXPECT_EQ(report.fused, 2);
+  EXPECT_EQ(report.rejected_invalid, 0);
+  EXPECT_EQ(per_measurement.CorrectBySplitCi(mixed, 0.99).fused, 2);
+  EXPECT_EQ(grouped.state(), per_measurement.state());
+  EXPECT_EQ(grouped.covariance(), per_measurement.covariance());
+  EXPECT_GT((grouped.state() - us).norm(), 1e-4);
 }
 
 }  // namespace
