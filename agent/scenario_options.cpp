@@ -43,8 +43,8 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
     options.motion_noise.scale_sigma = 0.0;
   }
   options.imu_sigma_rad = estimator.imu_sigma_rad();
-  options.ci.one_weight_per_step = estimator.ci_one_weight_per_step();
-  options.ci.correlation_bound = estimator.ci_correlation_bound();
+  options.ci.one_weight_per_step = scenario.greedy_ci().one_weight_per_step();
+  options.ci.correlation_bound = scenario.greedy_ci().correlation_bound();
   options.gate_probability = estimator.gate_probability();
 
   const config::Mapper& mapper = scenario.mapper();

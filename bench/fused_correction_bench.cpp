@@ -53,7 +53,7 @@ void BM_CovarianceIntersectionCorrection(benchmark::State& state) {
 
 // The agent's filter with estimated wheel-scale states (5 states, what the swarm scenarios
 // run), CI as the scenario chooses: one update per peer measurement (the default) or one
-// weight for the step (ci_one_weight_per_step).
+// weight for the step (greedy_ci { one_weight_per_step: true }).
 void BM_CiWithScaleStates(benchmark::State& state, const CiOptions options) {
   const Pose2 own(1.0, 2.0, 0.3);
   const Eigen::Matrix3d P = Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal();

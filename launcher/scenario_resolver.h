@@ -15,7 +15,7 @@ struct ScenarioOverrides {
   std::optional<std::string> mode;  // a mode, or "all" for the scenario's list
   bool realtime = false;
   std::optional<double> rate;
-  // Global link faults (issue 4): replace the scenario's comms.faults fields they name.
+  // Global link faults: replace the scenario's comms.faults fields they name.
   std::optional<double> loss;
   std::optional<double> latency_ms;
   std::optional<double> jitter_ms;

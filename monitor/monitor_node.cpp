@@ -119,7 +119,7 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
   }
   dds::PublishStatus(status, swarm_msg_ROLE_MONITOR, -1, swarm_msg_STATE_READY, -1, 0.0);
 
-  ErrorTracker tracker(scenario.timing().step_s(), scenario.timing().sample_rate_hz());
+  ErrorTracker tracker(scenario.timing().step_s(), scenario.monitor().sample_rate_hz());
   std::unique_ptr<Recorder> recorder =
       OpenRecorder(options, scenario, loaded.directory, scan_robot_id, tracker);
   std::map<int, ReceivedMap> latest_maps;

@@ -55,14 +55,18 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
     starts.push_back(config::ToPose2(robot.start()));
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
   }
-  // The bias is carried by wheel-scale states (estimated when the agents estimate theirs,
-  // else considered), so the white stand-in for it is dropped from Q: keeping both would
-  // count the terrain's scale twice.
-  const double wheel_scale_sigma = scenario.estimator().wheel_scale_sigma();
+  // The bias is carried by wheel-scale states (estimated when the agents' model estimates
+  // theirs, else considered), so the white stand-in for it is dropped from Q: keeping both
+  // would count the terrain's scale twice. Without states the stand-in is the estimator's,
+  // whatever the agents' own Q holds.
+  const double wheel_scale_sigma = scenario.centralized().wheel_scale_sigma();
   estimation::MotionNoiseOptions motion_noise = options.motion_noise;
-  if (wheel_scale_sigma > 0.0) motion_noise.scale_sigma = 0.0;
-  // The agents' choice (kConsider unless the scenario estimates the scales).
-  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, options.wheel_scale_states);
+  motion_noise.scale_sigma = wheel_scale_sigma > 0.0 ? 0.0 : scenario.estimator().scale_sigma();
+  const estimation::WheelScaleStates scale_states =
+      scenario.estimator().wheel_scale_model() == config::Estimator::ESTIMATE
+          ? estimation::WheelScaleStates::kEstimate
+          : estimation::WheelScaleStates::kConsider;
+  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, scale_states);
   const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
 
   dds::Participant participant(dds::kDomainId, dds_config, run_id);

@@ -4,11 +4,17 @@
 #include <google/protobuf/text_format.h>
 
 #include <array>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "common/config/comms_options.h"
+#include "common/config/estimator_options.h"
+#include "common/config/field_locator.h"
+#include "common/config/mapper_options.h"
+#include "common/config/sensors_options.h"
+#include "common/config/timing_options.h"
 
 namespace swarm::config {
 namespace {
@@ -16,7 +22,26 @@ namespace {
 namespace pb = google::protobuf;
 
 constexpr std::array<const char*, 6> kModes = {"odometry",     "imu",       "greedy",
-                                             "greedy-naive", "greedy-ci", "centralized"};
+                                               "greedy-naive", "greedy-ci", "centralized"};
+
+// The parser's message for a field a scenario may still use from an older schema, with where
+// the field lives now; "" for any other message.
+std::string MovedFieldHint(const std::string& message) {
+  struct Moved {
+    const char* old_name;
+    const char* hint;
+  };
+  static constexpr std::array<Moved, 3> kMoved = {{
+      {"\"ci_one_weight_per_step\"", "moved to greedy_ci { one_weight_per_step }"},
+      {"\"ci_correlation_bound\"", "moved to greedy_ci { correlation_bound }"},
+      {"\"sample_rate_hz\"", "moved to monitor { sample_rate_hz }"},
+  }};
+  for (const Moved& moved : kMoved) {
+    if (message.find(moved.old_name) != std::string::npos)
+      return std::string(" (") + moved.hint + ")";
+  }
+  return "";
+}
 
 // Keeps the first parse error with its position (protobuf reports lines from 0).
 class FirstErrorCollector : public pb::io::ErrorCollector {
@@ -25,7 +50,7 @@ class FirstErrorCollector : public pb::io::ErrorCollector {
   void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
     if (!error_.empty()) return;
     error_ = name_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " +
-             message;
+             message + MovedFieldHint(message);
   }
   const std::string& error() const { return error_; }
 
@@ -34,147 +59,56 @@ class FirstErrorCollector : public pb::io::ErrorCollector {
   std::string error_;
 };
 
-// Formats a validation error at the location of `field` in `tree` when it was written there.
-class Locator {
- public:
-  Locator(std::string name, const pb::TextFormat::ParseInfoTree* tree)
-      : name_(std::move(name)), tree_(tree) {}
-
-  std::string At(const pb::Message& message, const char* field, int index,
-                 const std::string& what) const {
-    const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
-    if (tree_ != nullptr && descriptor != nullptr) {
-      const auto location = tree_->GetLocation(descriptor, index);
-      if (location.line >= 0) {
-        return name_ + ":" + std::to_string(location.line + 1) + ":" +
-               std::to_string(location.column + 1) + ": " + field + ": " + what;
-      }
-    }
-    return name_ + ": " + field + ": " + what;
-  }
-
- private:
-  std::string name_;
-  const pb::TextFormat::ParseInfoTree* tree_;
-};
-
-bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
-bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
-
-// "" or what is wrong with one link's faults.
-std::string CheckLinkFaults(const LinkFaults& f) {
-  if (!(f.loss() >= 0.0 && f.loss() <= 1.0)) return "loss must be in [0, 1]";
-  if (!NonNegative(f.burst_length())) return "burst_length must be >= 0";
-  if (!NonNegative(f.latency_ms()) || f.latency_ms() > 60000.0) return "latency_ms must be in [0, 60000]";
-  if (!NonNegative(f.jitter_ms()) || f.jitter_ms() > 60000.0) return "jitter_ms must be in [0, 60000]";
-  if (!NonNegative(f.max_messages_per_s())) return "max_messages_per_s must be >= 0";
-  return "";
-}
-
-std::string CheckComms(const Comms& c, const std::set<int>& ids) {
-  if (std::string error = CheckLinkFaults(c.faults()); !error.empty()) return "faults: " + error;
-  const auto known = [&](int id) { return id == 0 || ids.count(id) > 0; };
-  for (int i = 0; i < c.link_size(); ++i) {
-    const std::string where = "link[" + std::to_string(i) + "]: ";
-    if (!known(c.link(i).sender()) || !known(c.link(i).receiver())) {
-      return where + "sender and receiver must be robot ids (or 0 for any)";
-    }
-    if (std::string error = CheckLinkFaults(c.link(i).faults()); !error.empty()) return where + error;
-  }
-  for (int i = 0; i < c.partition_size(); ++i) {
-    const Partition& p = c.partition(i);
-    const std::string where = "partition[" + std::to_string(i) + "]: ";
-    if (!NonNegative(p.start_s()) || !(p.end_s() > p.start_s())) return where + "need 0 <= start_s < end_s";
-    if (p.group_a_size() == 0) return where + "group_a is empty";
-    for (const int id : p.group_a()) if (!ids.count(id)) return where + "unknown robot " + std::to_string(id);
-    for (const int id : p.group_b()) if (!ids.count(id)) return where + "unknown robot " + std::to_string(id);
-  }
-  for (int i = 0; i < c.dropout_size(); ++i) {
-    const Dropout& d = c.dropout(i);
-    const std::string where = "dropout[" + std::to_string(i) + "]: ";
-    if (!ids.count(d.robot())) return where + "unknown robot " + std::to_string(d.robot());
-    if (!NonNegative(d.start_s()) || !(d.end_s() > d.start_s())) return where + "need 0 <= start_s < end_s";
-  }
-  if (!NonNegative(c.history_s()) || c.history_s() > 60.0) return "history_s must be in [0, 60]";
-  return "";
-}
-
-// Returns "" or the first semantic error. Locations are those of the top-level fields
-// (nested fields name their path).
-std::string Validate(const Scenario& s, const Locator& at) {
-  if (!s.has_name() || s.name().empty()) return at.At(s, "name", -1, "missing (give the scenario a name)");
-  if (!s.has_arena_file()) return at.At(s, "arena_file", -1, "missing (e.g. arena_file: \"paper_arena.csv\")");
-  if (!Positive(s.duration_s())) return at.At(s, "duration_s", -1, "must be > 0 seconds");
-  if (s.robot_size() == 0) return at.At(s, "robot", -1, "at least one robot is needed");
-  std::set<int> ids;
+// Returns "" or the first error of the scenario's own fields (name, arena, robots, modes), each
+// at its field.
+std::string CheckRunFields(const Scenario& s, const FieldLocator& at, std::set<int>* ids) {
+  FieldChecks check(at, s);
+  check.Require(s.has_name() && !s.name().empty(), "name", "missing (give the scenario a name)");
+  check.Require(s.has_arena_file(), "arena_file", "missing (e.g. arena_file: \"paper_arena.csv\")");
+  check.Positive("duration_s", s.duration_s());
+  check.Require(s.robot_size() > 0, "robot", "at least one robot is needed");
+  if (check.failed()) return check.error();
   for (int i = 0; i < s.robot_size(); ++i) {
     const Robot& robot = s.robot(i);
-    if (robot.id() < 1) return at.At(s, "robot", i, "id must be >= 1");
-    if (!ids.insert(robot.id()).second) {
-      return at.At(s, "robot", i, "duplicate id " + std::to_string(robot.id()));
-    }
+    const FieldLocator robot_at = at.Nested(s, "robot", i);
+    FieldChecks robot_check(robot_at, robot);
+    robot_check.Require(robot.id() >= 1, "id",
+                        "must be >= 1 (got " + std::to_string(robot.id()) + ")");
+    robot_check.Require(robot.id() < 1 || ids->insert(robot.id()).second, "id",
+                        "duplicate id " + std::to_string(robot.id()));
+    if (robot_check.failed()) return robot_check.error();
     const Pose& p = robot.start();
-    if (!std::isfinite(p.x_m()) || !std::isfinite(p.y_m()) || !std::isfinite(p.theta_rad())) {
-      return at.At(s, "robot", i, "start pose must be finite");
-    }
+    const FieldLocator start_at = robot_at.Nested(robot, "start");
+    FieldChecks pose_check(start_at, p);
+    pose_check.Finite("x_m", p.x_m());
+    pose_check.Finite("y_m", p.y_m());
+    pose_check.Finite("theta_rad", p.theta_rad());
+    if (pose_check.failed()) return pose_check.error();
   }
   for (int i = 0; i < s.mode_size(); ++i) {
-    if (!IsKnownMode(s.mode(i))) {
-      return at.At(s, "mode", i,
-                   "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModesList() + ")");
-    }
+    check.Require(IsKnownMode(s.mode(i)), "mode",
+                  "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModesList() + ")", i);
   }
-  const RobotModel& m = s.robot_model();
-  if (!Positive(m.wheel_radius_m()) || !Positive(m.wheel_base_m()) || !Positive(m.body_radius_m())) {
-    return at.At(s, "robot_model", -1, "wheel_radius_m, wheel_base_m, body_radius_m must be > 0");
-  }
-  const Sensors& sensors = s.sensors();
-  if (!NonNegative(sensors.slip().random_sigma()) || !Positive(sensors.slip().left_scale()) ||
-      !Positive(sensors.slip().right_scale())) {
-    return at.At(s, "sensors", -1, "slip: random_sigma must be >= 0 and scales > 0");
-  }
-  if (sensors.lidar().beams() < 3 || !Positive(sensors.lidar().fov_deg()) ||
-      sensors.lidar().fov_deg() > 360.0 || !Positive(sensors.lidar().max_range_m()) ||
-      !NonNegative(sensors.lidar().range_sigma_m())) {
-    return at.At(s, "sensors", -1, "lidar: beams >= 3, 0 < fov_deg <= 360, max_range_m > 0, range_sigma_m >= 0");
-  }
-  if (!NonNegative(sensors.imu().yaw_sigma_rad())) return at.At(s, "sensors", -1, "imu: yaw_sigma_rad must be >= 0");
-  const PeerSensor& peer = sensors.peer_sensor();
-  if (!Positive(peer.range_m()) || !Positive(peer.fov_deg()) || peer.fov_deg() > 360.0 ||
-      !NonNegative(peer.range_sigma_m()) || !NonNegative(peer.bearing_sigma_rad()) ||
-      !(peer.detection_probability() >= 0.0 && peer.detection_probability() <= 1.0)) {
-    return at.At(s, "sensors", -1, "peer_sensor: range_m > 0, 0 < fov_deg <= 360, sigmas >= 0, detection_probability in [0, 1]");
-  }
-  if (!Positive(sensors.peer_fix().period_s()) || !NonNegative(sensors.peer_fix().sigma_m())) {
-    return at.At(s, "sensors", -1, "peer_fix: period_s must be > 0 and sigma_m >= 0");
-  }
-  const Estimator& e = s.estimator();
-  if (!Positive(e.initial_sigma_xy_m()) || !Positive(e.initial_sigma_theta_rad()) ||
-      !NonNegative(e.slip_sigma()) || !NonNegative(e.scale_sigma()) || !Positive(e.imu_sigma_rad()) ||
-      !NonNegative(e.wheel_scale_sigma())) {
-    return at.At(s, "estimator", -1, "sigmas must be >= 0 (initial and imu sigmas > 0)");
-  }
-  if (!Positive(e.beacon_sigma_m())) return at.At(s, "estimator", -1, "beacon_sigma_m must be > 0");
-  if (!(e.gate_probability() > 0.0 && e.gate_probability() < 1.0)) {
-    return at.At(s, "estimator", -1, "gate_probability must be in (0, 1)");
-  }
-  if (!(e.ci_correlation_bound() >= 0.0 && e.ci_correlation_bound() <= 1.0)) {
-    return at.At(s, "estimator", -1, "ci_correlation_bound must be in [0, 1]");
-  }
-  const Mapper& g = s.mapper();
-  if (g.width_cells() < 1 || g.height_cells() < 1 || g.width_cells() > 10000 ||
-      g.height_cells() > 10000 || !Positive(g.resolution_m()) || g.hit_increment() < 0 ||
-      g.miss_decrement() < 0 || g.max_confidence() < 1 || g.max_confidence() > 255 ||
-      g.beam_stride() < 1 || !Positive(g.publish_period_s())) {
-    return at.At(s, "mapper", -1, "grid 1..10000 cells, resolution > 0, max_confidence 1..255, beam_stride >= 1");
-  }
-  const Timing& t = s.timing();
-  if (!Positive(t.step_s()) || !Positive(t.rate()) || !Positive(t.stall_timeout_s()) ||
-      !Positive(t.startup_timeout_s()) || !Positive(t.sample_rate_hz())) {
-    return at.At(s, "timing", -1, "step_s, rate, timeouts and sample_rate_hz must be > 0");
-  }
-  if (std::string error = CheckComms(s.comms(), ids); !error.empty()) {
-    return at.At(s, "comms", -1, error);
+  return check.error();
+}
+
+// Returns "" or the first error of the scenario: its own fields, then each component's block
+// through that component's Create...Options.
+std::string Validate(const Scenario& s, const FieldLocator& at) {
+  std::set<int> ids;
+  if (std::string error = CheckRunFields(s, at, &ids); !error.empty()) return error;
+  for (const std::string& error : {
+           CreateRobotModelOptions(s.robot_model(), at.Nested(s, "robot_model")).error,
+           CreateSensorsOptions(s.sensors(), ids, at.Nested(s, "sensors")).error,
+           CreateEstimatorOptions(s.estimator(), at.Nested(s, "estimator")).error,
+           CreateGreedyCiOptions(s.greedy_ci(), at.Nested(s, "greedy_ci")).error,
+           CreateCentralizedOptions(s.centralized(), at.Nested(s, "centralized")).error,
+           CreateMapperOptions(s.mapper(), at.Nested(s, "mapper")).error,
+           CreateTimingOptions(s.timing(), at.Nested(s, "timing")).error,
+           CreateMonitorOptions(s.monitor(), at.Nested(s, "monitor")).error,
+           CreateCommsOptions(s.comms(), ids, at.Nested(s, "comms")).error,
+       }) {
+    if (!error.empty()) return error;
   }
   return "";
 }
@@ -204,7 +138,7 @@ ScenarioLoadResult ParseScenario(const std::string& text, const std::string& nam
     result.error = errors.error().empty() ? name + ": cannot parse scenario" : errors.error();
     return result;
   }
-  const std::string error = Validate(scenario, Locator(name, &tree));
+  const std::string error = Validate(scenario, FieldLocator(name, &tree));
   if (!error.empty()) {
     result.error = error;
     return result;

@@ -15,7 +15,10 @@ struct ScenarioLoadResult {
   std::string directory;  // folder of the file, for resolving arena_file
 };
 
-// Reads a scenario in Protocol Buffers text format and validates it (see ValidateScenario).
+// Reads a scenario in Protocol Buffers text format and validates it: the run's own fields
+// (name, arena_file, duration_s, robots with unique ids >= 1, modes), then every component's
+// block through its Create...Options (common/config/*_options.h). The first error is returned,
+// at the line:column of the field it names.
 ScenarioLoadResult LoadScenario(const std::string& path);
 
 // Parses `text` as if read from `name` (for tests and for the resolved copy in a run folder).

@@ -63,7 +63,7 @@ TEST(BadInput, ImpossibleCommsAreRefusedWithTheirPlace) {
   auto result = testing::RunCommand(Swarm() + " run --scenario " + scenario, 30);
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find(scenario + ":5:"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("partition[0]: unknown robot 7"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("comms.partition[0].group_a[0]: unknown robot 7"), std::string::npos) << result.output;
   result = testing::RunCommand(Swarm() + " run --scenario swarm --loss 1.5", 30);
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("--loss must be in [0, 1]"), std::string::npos) << result.output;
@@ -79,11 +79,11 @@ TEST(BadInput, CorrelationBoundOutsideZeroOneNamesTheField) {
         dir, "bad.pbtxt",
         "name: \"bad\"\narena_file: \"" SWARM_SCENARIO_DIR "/paper_arena.csv\"\nmode: \"imu\"\n"
         "robot { id: 1 start { x_m: 0 y_m: 0 } }\n"
-        "estimator { ci_correlation_bound: " + value + " }\n");
+        "greedy_ci { correlation_bound: " + value + " }\n");
     const auto result = testing::RunCommand(Swarm() + " run --scenario " + scenario, 30);
     EXPECT_EQ(result.exit_code, 2) << value << ": " << result.output;
     EXPECT_NE(result.output.find(scenario + ":5:"), std::string::npos) << result.output;
-    EXPECT_NE(result.output.find("ci_correlation_bound must be in [0, 1]"), std::string::npos)
+    EXPECT_NE(result.output.find("greedy_ci.correlation_bound: must be in [0, 1]"), std::string::npos)
         << result.output;
   }
 }

@@ -15,7 +15,9 @@
 namespace swarm::world {
 
 struct RobotSpec {
-  int id;       // unique, >= 0; names the robot's random streams
+  // Unique, >= 0; names the robot's random streams. Scenarios give ids >= 1 (their 0 means
+  // "any robot"), so every id a scenario gives is valid here.
+  int id;
   Pose2 start;  // world frame
   bool stationary = false;   // a surveyed beacon: never moves
   bool absolute_fix = true;  // receives the peer-fix proxy (when peer_fix.enabled)
