@@ -9,8 +9,9 @@ namespace swarm::config {
 
 struct ScenarioLoadResult {
   std::optional<Scenario> scenario;
-  // One line, "<file>:<line>:<column>: <what is wrong>" (line/column where known), when
-  // `scenario` is empty.
+  // One line when `scenario` is empty: "<file>:<line>:<column>: <what is wrong>" for a parse
+  // error, "<file>:<line>:<column>: <field path>: <what is wrong>" for a bad value (line and
+  // column where the file wrote it, e.g. "s.pbtxt:9:13: comms.partition[0].end_s: ...").
   std::string error;
   std::string directory;  // folder of the file, for resolving arena_file
 };
