@@ -278,7 +278,7 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
   }
   dds::PublishStatus(io.status, swarm_msg_ROLE_MONITOR, -1, swarm_msg_STATE_READY, -1, 0.0);
 
-  ErrorTracker tracker(scenario.timing().step_s(), scenario.timing().sample_rate_hz());
+  ErrorTracker tracker(scenario.timing().step_s(), scenario.monitor().sample_rate_hz());
   std::unique_ptr<Recorder> recorder = OpenRecorder(options, scenario, scan_robot_id, tracker);
   TrialProgress progress;
   const auto wall_start = Clock::now();
