@@ -4,6 +4,7 @@ target_include_directories(swarm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_geometry PUBLIC Eigen3::Eigen PRIVATE swarm_warnings)
 
 add_subdirectory(io)
+add_subdirectory(datasets)
 add_subdirectory(dds)
 add_subdirectory(config)
 add_subdirectory(mcap)

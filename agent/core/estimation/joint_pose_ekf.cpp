@@ -50,6 +50,11 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+void JointPoseEkf::Predict(int index, const VelocityOdometry& odometry,
+                           const VelocityNoiseOptions& noise) {
+  Predict(index, PredictVelocityMotion(pose(index), odometry, noise));
+}
+
 bool JointPoseEkf::Linearize(const JointObservation& o, Eigen::VectorXd* innovation,
                              Eigen::MatrixXd* jacobian) const {
   const int n = size();

@@ -49,6 +49,9 @@ class JointPoseEkf {
   // of `prediction` carrying its scale errors. `prediction` must be computed from pose(index)
   // with wheel_scale(index) as PredictMotion's `wheel_scale_error`.
   void Predict(int index, const MotionPrediction& prediction);
+  // The same with velocity odometry (PredictVelocityMotion from pose(index); its
+  // preconditions). The robot's scale errors, if any, are carried unchanged.
+  void Predict(int index, const VelocityOdometry& odometry, const VelocityNoiseOptions& noise);
   // Gates each observation (chi-square at `gate_probability`), stacks the rest, one update.
   CorrectionReport Correct(std::span<const JointObservation> observations,
                            double gate_probability = 0.99);

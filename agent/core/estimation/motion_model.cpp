@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/geometry/angle.h"
+
 namespace swarm::estimation {
 namespace {
 
@@ -80,6 +82,36 @@ MotionPrediction PredictMotion(const Pose2& x, const WheelOdometry& u,
       break;
     }
   }
+  return prediction;
+}
+
+MotionPrediction PredictVelocityMotion(const Pose2& x, const VelocityOdometry& u,
+                                       const VelocityNoiseOptions& noise) {
+  const double v = noise.v_gain * u.v_mps;
+  const double w = noise.w_gain * u.w_radps;
+  const double d = v * u.dt_s;  // travel of the centre
+  const double a = w * u.dt_s;  // heading change
+  const double mid_heading = x[kTheta] + 0.5 * a;
+  const double c = std::cos(mid_heading);
+  const double s = std::sin(mid_heading);
+  const double sinc = Sinc(0.5 * a);
+  const double dsinc = SincDerivative(0.5 * a);
+
+  MotionPrediction prediction;
+  prediction.mean = Pose2(x[kX] + d * c * sinc, x[kY] + d * s * sinc, WrapAngle(x[kTheta] + a));
+  prediction.F.setIdentity();
+  prediction.F(kX, kTheta) = -d * s * sinc;
+  prediction.F(kY, kTheta) = d * c * sinc;
+  prediction.G << c * sinc, d * 0.5 * (-s * sinc + c * dsinc),  //
+      s * sinc, d * 0.5 * (c * sinc + s * dsinc),               //
+      0.0, 1.0;
+
+  // Noise of the reported (not the gain-corrected) velocities: what the fit measured.
+  const double sigma_v = noise.v_fraction * std::abs(u.v_mps) + noise.v_floor;
+  const double sigma_w =
+      noise.w_fraction * std::abs(u.w_radps) + noise.w_per_v * std::abs(u.v_mps) + noise.w_floor;
+  const Eigen::Vector2d input_variance(sigma_v * sigma_v * u.dt_s, sigma_w * sigma_w * u.dt_s);
+  prediction.Q = prediction.G * input_variance.asDiagonal() * prediction.G.transpose();
   return prediction;
 }
 

@@ -165,6 +165,10 @@ void PoseEkf::Predict(const MotionPrediction& prediction) {
   }
 }
 
+void PoseEkf::Predict(const VelocityOdometry& odometry, const VelocityNoiseOptions& noise) {
+  Predict(PredictVelocityMotion(x_, odometry, noise));
+}
+
 CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
                                   double gate_probability) {
   CorrectionReport report;

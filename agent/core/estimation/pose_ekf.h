@@ -76,6 +76,9 @@ class PoseEkf {
   // B P_b B^T and C = F C + B P_b. `prediction` must be computed from state() and, for
   // estimated states, with wheel_scale() as PredictMotion's `wheel_scale_error`.
   void Predict(const MotionPrediction& prediction);
+  // The same with velocity odometry (PredictVelocityMotion from state(); its preconditions).
+  // Wheel-scale states, if any, are carried unchanged: velocities do not come from the wheels.
+  void Predict(const VelocityOdometry& odometry, const VelocityNoiseOptions& noise);
 
   // The greedy step: fuses every valid, gate-passing measurement in one stacked update,
   // all linearised at the same prior. Bad measurements are counted, never fused.
