@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   double gate = 0.99;
   double inflation = 0.0;
   bool no_calibration = false;
+  bool fit_last = false;
   swarm::FlagSet flags("mrclam_fit",
                        "Fit noise models on an MR.CLAM dataset and score the project's filters "
                        "on it, offline.");
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
             "measurement variance inflation; 0: the fitted (1 + rho) / (1 - rho)");
   flags.Add("--no-calibration", &no_calibration,
             "use the odometry sigmas of the residual fit as they are (no NEES calibration)");
+  flags.Add("--fit-last", &fit_last,
+            "fit on the last --fit-fraction of the truth's span and score on the part before it");
   if (const auto code = flags.ParseOrExitCode(argc, argv)) return *code;
   if (dataset_path.empty()) {
     std::fprintf(stderr, "mrclam_fit: --dataset is required (the unpacked MRCLAM_DatasetN folder)\n");
@@ -91,7 +94,13 @@ int main(int argc, char** argv) {
     truth_end = std::max(truth_end, truth.back().end_s());
   }
   const double t0 = dataset.start_time_s();
-  const double split = truth_begin + fit_fraction * (truth_end - truth_begin);
+  // Fit on [fit_begin, fit_end), score on [score_begin, score_end).
+  const double span = truth_end - truth_begin;
+  const double split = fit_last ? truth_end - fit_fraction * span : truth_begin + fit_fraction * span;
+  const double fit_begin = fit_last ? split : truth_begin;
+  const double fit_end = fit_last ? truth_end : split;
+  const double score_begin = fit_last ? truth_begin : split;
+  const double score_end = fit_last ? split : truth_end;
   std::printf("dataset %s: %zu robots, %zu landmarks\n", dataset_path.c_str(),
               dataset.robots.size(), dataset.landmarks.size());
   for (const auto& robot : dataset.robots) {
@@ -104,9 +113,9 @@ int main(int argc, char** argv) {
   }
   std::printf("times relative to %.3f (the first sample); fit on %.1f..%.1f s, score on "
               "%.1f..%.1f s (where each robot's truth exists)\n",
-              t0, truth_begin - t0, split - t0, split - t0, truth_end - t0);
+              t0, fit_begin - t0, fit_end - t0, score_begin - t0, score_end - t0);
 
-  swarm::tools::FitInput fit_input{&dataset, truth, truth_begin, split, window_s};
+  swarm::tools::FitInput fit_input{&dataset, truth, fit_begin, fit_end, window_s};
   swarm::tools::FittedNoise fit = swarm::tools::FitNoise(fit_input);
   if (inflation > 0) {
     fit.camera.range_inflation = inflation;
@@ -117,8 +126,8 @@ int main(int argc, char** argv) {
   options.gate_probability = gate;
   if (!no_calibration) {
     options.noise = fit;
-    options.score_begin_s = truth_begin;
-    options.score_end_s = split;
+    options.score_begin_s = fit_begin;
+    options.score_end_s = fit_end;
     const swarm::tools::OdometryScales scales =
         swarm::tools::CalibrateOdometryScales(dataset, truth, options);
     fit.velocity.v_fraction *= scales.travel;
@@ -137,7 +146,7 @@ int main(int argc, char** argv) {
     fit.notes.push_back(line);
   }
   PrintFit(fit);
-  swarm::tools::FitInput eval_input{&dataset, truth, split, truth_end, window_s};
+  swarm::tools::FitInput eval_input{&dataset, truth, score_begin, score_end, window_s};
   std::printf("camera residuals under the fitted model (NIS without inflation; 1 is honest)\n");
   PrintResiduals("fit half, landmarks", swarm::tools::SummarizeResiduals(fit_input, fit.camera, false));
   PrintResiduals("fit half, robots", swarm::tools::SummarizeResiduals(fit_input, fit.camera, true));
@@ -146,8 +155,8 @@ int main(int argc, char** argv) {
   PrintResiduals("score half, robots", swarm::tools::SummarizeResiduals(eval_input, fit.camera, true));
 
   options.noise = fit;
-  options.score_begin_s = split;
-  options.score_end_s = truth_end;
+  options.score_begin_s = score_begin;
+  options.score_end_s = score_end;
   std::printf("\n%-13s %9s %9s %7s %7s %7s %7s %7s %7s %5s   per robot position RMSE [m]\n",
               "mode", "pos RMSE", "head RMSE", "NEES", "NEESxy", "NEESth", "NEESmed", "fused",
               "gated", "rej.");
