@@ -3,6 +3,7 @@ add_library(swarm_geometry STATIC geometry/diff_drive.cpp)
 target_include_directories(swarm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_geometry PUBLIC Eigen3::Eigen PRIVATE swarm_warnings)
 
+add_subdirectory(datasets)
 add_subdirectory(dds)
 add_subdirectory(config)
 # PNG maps and MCAP recordings are the monitor's: a robot's agent-only build needs neither

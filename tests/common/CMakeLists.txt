@@ -5,3 +5,4 @@ swarm_add_test(flags_test SOURCES process/flags_test.cpp LIBS swarm_process)
 swarm_add_test(scenario_loader_test SOURCES config/scenario_loader_test.cpp LIBS swarm_config)
 target_compile_definitions(scenario_loader_test PRIVATE
                            SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+swarm_add_test(mrclam_dataset_test SOURCES datasets/mrclam_dataset_test.cpp LIBS swarm_datasets)

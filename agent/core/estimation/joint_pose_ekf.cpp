@@ -52,6 +52,11 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+void JointPoseEkf::Predict(int index, const VelocityOdometry& odometry,
+                           const VelocityNoiseOptions& noise) {
+  Predict(index, PredictVelocityMotion(pose(index), odometry, noise));
+}
+
 std::optional<LinearizedRows> JointPoseEkf::Linearize(const JointObservation& o) const {
   const int n = size();
   if (o.robot < 0 || o.robot >= n || !o.z.allFinite() || o.R.rows() != o.z.size() ||

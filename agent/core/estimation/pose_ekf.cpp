@@ -258,6 +258,10 @@ void PoseEkf::ApplyUpdate(const StackedUpdate& update, const KalmanGain& gain,
   P_scale_ = posterior.bottomRightCorner<2, 2>();
 }
 
+void PoseEkf::Predict(const VelocityOdometry& odometry, const VelocityNoiseOptions& noise) {
+  Predict(PredictVelocityMotion(x_, odometry, noise));
+}
+
 CorrectionReport PoseEkf::Correct(std::span<const Measurement> measurements,
                                   double gate_probability) {
   CorrectionReport report;
