@@ -74,46 +74,40 @@ std::optional<DetectionOfUs> FromDetectionMsg(const swarm_msg_PeerDetection& msg
   return detection;
 }
 
-swarm_msg_PeerDetection ToDetectionMsg(int robot_id, const swarm_msg_PeerSighting& sighting,
-                                       int64_t step, double stamp_s,
-                                       const config::PeerSensor& sensor,
-                                       const AgentPipeline& pipeline) {
+swarm_msg_PeerDetection ToDetectionMsg(const OwnDetection& detection) {
   swarm_msg_PeerDetection msg{};
-  msg.detector_id = robot_id;
-  msg.target_id = sighting.target_id;
-  msg.step = step;
-  msg.stamp_s = stamp_s;
-  msg.range_m = sighting.range_m;
-  msg.bearing_rad = sighting.bearing_rad;
-  msg.range_sigma_m = sensor.range_sigma_m();
-  msg.bearing_sigma_rad = sensor.bearing_sigma_rad();
-  msg.detector_x_m = pipeline.pose()[kX];
-  msg.detector_y_m = pipeline.pose()[kY];
-  msg.detector_theta_rad = pipeline.pose()[kTheta];
-  dds::CovarianceToMsg(pipeline.covariance(), msg.detector_covariance);
+  msg.detector_id = detection.detector_id;
+  msg.target_id = detection.target_id;
+  msg.step = detection.step;
+  msg.stamp_s = detection.stamp_s;
+  msg.range_m = detection.range_m;
+  msg.bearing_rad = detection.bearing_rad;
+  msg.range_sigma_m = detection.range_sigma_m;
+  msg.bearing_sigma_rad = detection.bearing_sigma_rad;
+  msg.detector_x_m = detection.detector_pose[kX];
+  msg.detector_y_m = detection.detector_pose[kY];
+  msg.detector_theta_rad = detection.detector_pose[kTheta];
+  dds::CovarianceToMsg(detection.detector_covariance, msg.detector_covariance);
   return msg;
 }
 
-swarm_msg_PoseEstimate ToEstimateMsg(int robot_id, int64_t step, double stamp_s,
-                                     const AgentPipeline& pipeline,
-                                     const std::vector<int32_t>& detected_ids) {
+swarm_msg_PoseEstimate ToEstimateMsg(const OwnEstimate& estimate) {
   swarm_msg_PoseEstimate msg{};
-  msg.robot_id = robot_id;
-  msg.step = step;
-  msg.stamp_s = stamp_s;
-  msg.x_m = pipeline.pose()[kX];
-  msg.y_m = pipeline.pose()[kY];
-  msg.theta_rad = pipeline.pose()[kTheta];
-  dds::CovarianceToMsg(pipeline.covariance(), msg.covariance);
-  msg.fused_total = pipeline.totals().fused;
-  msg.gated_total = pipeline.totals().gated;
-  msg.rejected_total = pipeline.totals().rejected;
-  dds::BorrowSequence(msg.detected_ids, detected_ids);
+  msg.robot_id = estimate.robot_id;
+  msg.step = estimate.step;
+  msg.stamp_s = estimate.stamp_s;
+  msg.x_m = estimate.pose[kX];
+  msg.y_m = estimate.pose[kY];
+  msg.theta_rad = estimate.pose[kTheta];
+  dds::CovarianceToMsg(estimate.covariance, msg.covariance);
+  msg.fused_total = estimate.fused_total;
+  msg.gated_total = estimate.gated_total;
+  msg.rejected_total = estimate.rejected_total;
+  dds::BorrowSequence(msg.detected_ids, estimate.detected_ids);
   return msg;
 }
 
-void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id, int64_t step,
-                const mapping::OccupancyGrid& grid) {
+std::vector<uint8_t> MapConfidence(const mapping::OccupancyGrid& grid) {
   std::vector<uint8_t> confidence(static_cast<size_t>(grid.width()) * grid.height());
   for (int y = 0; y < grid.height(); ++y) {
     for (int x = 0; x < grid.width(); ++x) {
@@ -121,6 +115,11 @@ void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id,
           static_cast<uint8_t>(grid.Confidence(Eigen::Vector2i(x, y)));
     }
   }
+  return confidence;
+}
+
+swarm_msg_OccupancyMap ToMapMsg(int robot_id, int64_t step, const mapping::OccupancyGrid& grid,
+                                const std::vector<uint8_t>& confidence) {
   swarm_msg_OccupancyMap msg{};
   msg.robot_id = robot_id;
   msg.step = step;
@@ -131,23 +130,27 @@ void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id,
   msg.origin_y_m = grid.options().origin_m.y();
   msg.occupied_threshold = grid.options().occupied_threshold;
   dds::BorrowSequence(msg.confidence, confidence);
-  writer.Write(msg);
+  return msg;
 }
 
-void PublishCommsStats(const dds::Writer<swarm_msg_CommsStats>& writer, int robot_id, int64_t step,
-                       const comms::VirtualChannel& channel, const StepTotals& totals) {
+std::vector<swarm_msg_CommsLink> CommsLinks(const comms::VirtualChannel& channel) {
   std::vector<swarm_msg_CommsLink> links;
   for (const auto& [sender, counters] : channel.links()) {
     links.push_back({sender, counters.sent, counters.dropped, counters.delayed,
                      counters.late_fused, counters.too_old});
   }
+  return links;
+}
+
+swarm_msg_CommsStats ToCommsStatsMsg(int robot_id, int64_t step, const StepTotals& totals,
+                                     const std::vector<swarm_msg_CommsLink>& links) {
   swarm_msg_CommsStats msg{};
   msg.robot_id = robot_id;
   msg.step = step;
   msg.replays = totals.replays;
   msg.replayed_steps = totals.replayed_steps;
   dds::BorrowSequence(msg.links, links);
-  writer.Write(msg);
+  return msg;
 }
 
 }  // namespace swarm::agent

@@ -1,15 +1,15 @@
 #pragma once
 
-// Conversions between the DDS samples an agent reads and writes and the pipeline's own types.
-// Anything from the wire is checked here: a non-finite sample is refused (std::nullopt).
+// Conversions between the DDS samples an agent reads and writes and the pipeline's own types
+// (the IDL's plain C structs only: no DDS entity here). Anything from the wire is checked
+// here: a non-finite sample is refused (std::nullopt).
 #include <optional>
 #include <vector>
 
+#include "agent/agent_outbox.h"
 #include "agent/comms/virtual_channel.h"
 #include "agent/peer_book.h"
 #include "agent/pipeline/agent_pipeline.h"
-#include "common/dds/topics.h"
-#include "scenario.pb.h"
 #include "swarm_topics.h"
 
 namespace swarm::agent {
@@ -35,19 +35,19 @@ OwnedSensorFrame Own(const swarm_msg_SensorFrame& frame);
 std::optional<PeerEstimate> FromEstimateMsg(const swarm_msg_PoseEstimate& msg);
 std::optional<DetectionOfUs> FromDetectionMsg(const swarm_msg_PeerDetection& msg);
 
-swarm_msg_PeerDetection ToDetectionMsg(int robot_id, const swarm_msg_PeerSighting& sighting,
-                                       int64_t step, double stamp_s,
-                                       const config::PeerSensor& sensor,
-                                       const AgentPipeline& pipeline);
-// `detected_ids` is borrowed by the message: keep it alive until the message is written.
-swarm_msg_PoseEstimate ToEstimateMsg(int robot_id, int64_t step, double stamp_s,
-                                     const AgentPipeline& pipeline,
-                                     const std::vector<int32_t>& detected_ids);
+swarm_msg_PeerDetection ToDetectionMsg(const OwnDetection& detection);
+// The message borrows `estimate.detected_ids`: keep `estimate` alive until it is written.
+swarm_msg_PoseEstimate ToEstimateMsg(const OwnEstimate& estimate);
 
-void PublishMap(const dds::Writer<swarm_msg_OccupancyMap>& writer, int robot_id, int64_t step,
-                const mapping::OccupancyGrid& grid);
+// The grid's confidences, row-major from the origin cell, as the map message carries them.
+std::vector<uint8_t> MapConfidence(const mapping::OccupancyGrid& grid);
+// The message borrows `confidence` (MapConfidence(grid)): keep it alive until it is written.
+swarm_msg_OccupancyMap ToMapMsg(int robot_id, int64_t step, const mapping::OccupancyGrid& grid,
+                                const std::vector<uint8_t>& confidence);
 
-void PublishCommsStats(const dds::Writer<swarm_msg_CommsStats>& writer, int robot_id, int64_t step,
-                       const comms::VirtualChannel& channel, const StepTotals& totals);
+// The message borrows `links` (CommsLinks(channel)): keep it alive until it is written.
+std::vector<swarm_msg_CommsLink> CommsLinks(const comms::VirtualChannel& channel);
+swarm_msg_CommsStats ToCommsStatsMsg(int robot_id, int64_t step, const StepTotals& totals,
+                                     const std::vector<swarm_msg_CommsLink>& links);
 
 }  // namespace swarm::agent

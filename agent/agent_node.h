@@ -2,13 +2,13 @@
 
 #include <string>
 
-#include "agent/pipeline/agent_mode.h"
+#include "common/config/mode.h"
 
 namespace swarm::agent {
 
 struct AgentNodeOptions {
   int robot_id = 0;
-  AgentMode mode = AgentMode::kGreedyNaive;
+  Mode mode = Mode::kGreedyNaive;  // an agent mode (IsAgentMode)
   std::string scenario_path;
   std::string run_id = "default";
   std::string dds_config;          // empty: the built-in loopback config

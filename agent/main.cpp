@@ -30,9 +30,9 @@ int main(int argc, char** argv) {
   flags.Add("--stall-max-predict", &robot_options.stall.max_predict_s, "--robot: seconds of dead reckoning before holding");
   flags.Add("--stall-rate-sigma", &robot_options.rate_sigma_rad_s, "--robot: wheel-rate error [rad/s, 1 sigma per step] while dead reckoning");
   if (const auto exit_code = flags.ParseOrExitCode(argc, argv)) return *exit_code;
-  const auto parsed_mode = swarm::agent::ParseAgentMode(mode);
-  if (!parsed_mode) {
-    std::fprintf(stderr, "agent: --mode '%s' unknown (odometry, imu, greedy, greedy-naive, greedy-ci)\n", mode.c_str());
+  const auto parsed_mode = swarm::ParseMode(mode);
+  if (!parsed_mode || !swarm::IsAgentMode(*parsed_mode)) {
+    std::fprintf(stderr, "agent: --mode '%s' is not an agent mode (odometry, imu, greedy, greedy-naive, greedy-ci; centralized is a process of its own)\n", mode.c_str());
     return swarm::kExitBadInput;
   }
   options.mode = *parsed_mode;

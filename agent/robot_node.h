@@ -3,7 +3,7 @@
 #include <string>
 
 #include "agent/dead_reckoning.h"
-#include "agent/pipeline/agent_mode.h"
+#include "common/config/mode.h"
 #include "agent/stall_monitor.h"
 
 namespace swarm::agent {
@@ -18,7 +18,7 @@ namespace swarm::agent {
 // Under systemd (Type=notify) it reports READY=1, WATCHDOG=1 and STOPPING=1.
 struct RobotNodeOptions {
   int robot_id = 0;
-  AgentMode mode = AgentMode::kGreedyNaive;
+  Mode mode = Mode::kGreedyNaive;  // an agent mode (IsAgentMode)
   std::string scenario_path;
   std::string run_id = "default";
   std::string dds_config;  // empty: the built-in loopback config

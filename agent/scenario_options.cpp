@@ -20,7 +20,7 @@ std::string LoadAgentScenario(const std::string& path, int robot_id, config::Sce
          " (did you add it to the scenario file?)";
 }
 
-PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode) {
+PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Mode mode) {
   PipelineOptions options;
   options.mode = mode;
   options.step_s = scenario.timing().step_s();

@@ -15,7 +15,7 @@ std::string LoadAgentScenario(const std::string& path, int robot_id, config::Sce
                               config::Robot* robot);
 
 // The agent's part of a scenario, as the pipeline's plain options.
-PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, AgentMode mode);
+PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Mode mode);
 
 // The scenario's comms block as the virtual channel's options.
 comms::CommsOptions CommsOptionsFromScenario(const config::Scenario& scenario);

@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto arena = swarm::world::LoadArenaCsv(swarm::config::ArenaPath(*loaded.scenario, loaded.directory));
-  const auto mode = swarm::agent::ParseAgentMode(mode_name);
+  auto mode = swarm::ParseMode(mode_name);
+  if (mode && !swarm::IsAgentMode(*mode)) mode.reset();
   if (!arena.arena || !mode) {
     std::fprintf(stderr, "agent_step_bench: %s\n", arena.arena ? "unknown --mode" : arena.error.c_str());
     return 2;

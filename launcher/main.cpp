@@ -122,7 +122,8 @@ int Run(int argc, char** argv) {
   for (const std::string& trial_mode : scenario.mode()) {
     swarm::launcher::TrialOptions trial;
     trial.scenario_file = scenario_file;
-    trial.mode = trial_mode;
+    trial.mode = *swarm::ParseMode(trial_mode);  // the loader accepted every name
+    trial.mode_label = trial_mode;
     trial.mode_dir = fs::absolute(out_dir + "/" + trial_mode).string();
     trial.bin_dir = BinDir();
     trial.run_id = "swarm-" + std::to_string(getpid()) + "-" + trial_mode;
@@ -181,7 +182,8 @@ int Sweep(int argc, char** argv) {
   flags.Add("--cell-timeout", &options.cell_timeout_s, "seconds before a cell is stopped as hung");
   flags.Add("--resume", &options.resume, "keep cells of --out that already have a summary.json");
   if (const auto exit_code = flags.ParseOrExitCode(argc, argv, 2)) return *exit_code;
-  if (options.mode != "greedy-ci" && options.mode != "greedy-naive" && options.mode != "greedy") {
+  const std::optional<swarm::Mode> mode = swarm::ParseMode(options.mode);
+  if (!mode || !swarm::IsGreedy(*mode)) {
     std::fprintf(stderr, "swarm sweep: --mode must be greedy-ci, greedy-naive or greedy\n");
     return swarm::kExitBadInput;
   }
@@ -191,7 +193,7 @@ int Sweep(int argc, char** argv) {
   }
   if (options.out_dir.empty()) options.out_dir = DefaultOutDir("sweep");
   options.swarm_binary = BinDir() + "/swarm";
-  const auto cells = swarm::launcher::DefaultSweepCells(options.mode);
+  const auto cells = swarm::launcher::DefaultSweepCells(*mode);
   std::printf("swarm sweep: %zu cells of '%s', %d at a time, into %s\n", cells.size(),
               options.scenario.c_str(), options.jobs, options.out_dir.c_str());
   return swarm::launcher::RunSweep(options, cells);

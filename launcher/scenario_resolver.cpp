@@ -102,9 +102,9 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     s.set_duration_s(*overrides.duration_s);
   }
   if (overrides.mode && *overrides.mode != "all") {
-    if (!config::IsKnownMode(*overrides.mode)) {
-      result.error = "--mode '" + *overrides.mode + "' unknown (known: " +
-                     config::KnownModesList() + ", or all)";
+    if (!ParseMode(*overrides.mode)) {
+      result.error = "--mode '" + *overrides.mode + "' unknown (known: " + KnownModeNames() +
+                     ", or all)";
       return result;
     }
     s.clear_mode();

@@ -29,7 +29,7 @@ std::string Format(double value) {
 }
 
 std::vector<std::string> RunArgs(const SweepOptions& options, const SweepCell& cell) {
-  std::vector<std::string> args = {"run", "--scenario", options.scenario, "--mode", cell.mode,
+  std::vector<std::string> args = {"run", "--scenario", options.scenario, "--mode", ModeName(cell.mode),
                                    "--out", options.out_dir + "/cells/" + cell.name,
                                    "--quiet", "--no-record"};
   if (options.duration_s > 0.0) {
@@ -49,8 +49,9 @@ SweepResult ReadResult(const SweepOptions& options, const SweepCell& cell) {
   result.cell = cell;
   std::ifstream in(options.out_dir + "/cells/" + cell.name + "/summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
-  if (summary.is_discarded() || !summary["modes"].contains(cell.mode)) return result;
-  const nlohmann::json& entry = summary["modes"][cell.mode];
+  const char* mode = ModeName(cell.mode);
+  if (summary.is_discarded() || !summary["modes"].contains(mode)) return result;
+  const nlohmann::json& entry = summary["modes"][mode];
   double rmse = 0.0, peak = 0.0;
   int n = 0;
   for (const auto& [id, robot] : entry["robots"].items()) {
@@ -76,7 +77,7 @@ SweepResult ReadResult(const SweepOptions& options, const SweepCell& cell) {
 
 }  // namespace
 
-std::vector<SweepCell> DefaultSweepCells(const std::string& mode) {
+std::vector<SweepCell> DefaultSweepCells(Mode mode) {
   std::vector<SweepCell> cells;
   const auto name = [](const std::string& row, double loss, double latency, double burst,
                        const std::string& policy) {
@@ -100,8 +101,8 @@ std::vector<SweepCell> DefaultSweepCells(const std::string& mode) {
     cells.push_back({name("late", 0.0, 500, 1, policy), mode, 0.0, 500.0, 1.0, policy,
                      "late-policy"});
   }
-  cells.push_back({"baseline-imu", "imu", 0, 0, 1, "replay", "baseline"});
-  cells.push_back({"baseline-centralized", "centralized", 0, 0, 1, "replay", "baseline"});
+  cells.push_back({"baseline-imu", Mode::kImu, 0, 0, 1, "replay", "baseline"});
+  cells.push_back({"baseline-centralized", Mode::kCentralized, 0, 0, 1, "replay", "baseline"});
   return cells;
 }
 

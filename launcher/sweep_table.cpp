@@ -20,7 +20,7 @@ std::string Fixed(double value, int digits) {
 const SweepResult* Find(const std::vector<SweepResult>& results, const std::string& row,
                         const std::string& mode_or_policy) {
   for (const SweepResult& r : results) {
-    if (r.cell.row == row && (r.cell.mode == mode_or_policy || r.cell.late_policy == mode_or_policy)) {
+    if (r.cell.row == row && (ModeName(r.cell.mode) == mode_or_policy || r.cell.late_policy == mode_or_policy)) {
       return &r;
     }
   }
@@ -43,7 +43,7 @@ std::string FormatSweepMarkdown(const std::vector<SweepResult>& results) {
     grid[{r.cell.latency_ms, r.cell.loss}] = &r;
   }
   std::ostringstream md;
-  const std::string mode = results.empty() ? "" : results.front().cell.mode;
+  const std::string mode = results.empty() ? "" : ModeName(results.front().cell.mode);
   md << "Mean position RMSE [m] of " << mode << " over the non-anchor robots (late policy replay)\n\n";
   md << "| latency \\ loss |";
   for (const double loss : losses) md << ' ' << Fixed(loss * 100, 0) << " % |";
@@ -69,7 +69,7 @@ std::string FormatSweepMarkdown(const std::vector<SweepResult>& results) {
     } else if (r.cell.row == "late-policy") {
       label = "late policy " + r.cell.late_policy + ", " + Fixed(r.cell.latency_ms, 0) + " ms";
     } else {
-      label = "baseline " + r.cell.mode;
+      label = std::string("baseline ") + ModeName(r.cell.mode);
     }
     md << "| " << label << " | " << RmseCell(r) << " | " << Fixed(r.nees_mean, 2) << " | "
        << r.sent << " | " << r.dropped << " | " << r.late_fused << " | " << r.too_old << " |\n";
@@ -82,7 +82,7 @@ std::string WriteSweepOutputs(const std::string& directory, const std::vector<Sw
   csv << "cell,row,mode,loss,latency_ms,burst_length,late_policy,ok,mean_rmse_m,worst_peak_m,"
          "nees_mean,sent,dropped,late_fused,too_old\n";
   for (const SweepResult& r : results) {
-    csv << r.cell.name << ',' << r.cell.row << ',' << r.cell.mode << ',' << r.cell.loss << ','
+    csv << r.cell.name << ',' << r.cell.row << ',' << ModeName(r.cell.mode) << ',' << r.cell.loss << ','
         << r.cell.latency_ms << ',' << r.cell.burst_length << ',' << r.cell.late_policy << ','
         << (r.ok ? 1 : 0) << ',' << Fixed(r.mean_rmse_m, 5) << ',' << Fixed(r.worst_peak_m, 5)
         << ',' << Fixed(r.nees_mean, 3) << ',' << r.sent << ',' << r.dropped << ','

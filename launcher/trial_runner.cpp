@@ -102,21 +102,21 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
   std::vector<ChildSpec> specs;
   ChildSpec monitor{"monitor", options.bin_dir + "/monitor", common,
                     options.mode_dir + "/logs/monitor.log"};
-  monitor.args.insert(monitor.args.end(), {"--mode", options.mode, "--out", options.mode_dir});
+  monitor.args.insert(monitor.args.end(), {"--mode", options.mode_label, "--out", options.mode_dir});
   if (!options.record) monitor.args.push_back("--no-record");
   specs.push_back(monitor);
-  if (options.mode == "centralized") {
+  if (options.mode == Mode::kCentralized) {
     // One joint filter stands in for every agent (agent/centralized/).
     ChildSpec centralized{"centralized", options.bin_dir + "/centralized", common,
                           options.mode_dir + "/logs/centralized.log"};
     specs.push_back(centralized);
   }
   for (const config::Robot& robot : scenario.robot()) {
-    if (options.mode == "centralized") break;
+    if (options.mode == Mode::kCentralized) break;
     const std::string name = "agent_" + std::to_string(robot.id());
     ChildSpec agent = AgentSpec(options, name);
     agent.args.insert(agent.args.end(), common.begin(), common.end());
-    agent.args.insert(agent.args.end(), {"--id", std::to_string(robot.id()), "--mode", options.mode});
+    agent.args.insert(agent.args.end(), {"--id", std::to_string(robot.id()), "--mode", ModeName(options.mode)});
     specs.push_back(agent);
   }
   ChildSpec world{"world", options.bin_dir + "/world", common,
@@ -135,7 +135,7 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
   const double expected_s = realtime ? scenario.duration_s() / scenario.timing().rate() : 0.0;
   const double limit_s = scenario.timing().startup_timeout_s() + 60.0 + expected_s * 1.5 +
                          (realtime ? 0.0 : scenario.duration_s() * 0.5);
-  ProgressView progress(options.mode, options.verbosity);
+  ProgressView progress(options.mode_label, options.verbosity);
   std::vector<ChildExit> exits;
   auto world_done_at = Clock::time_point::max();
   std::string failure;
@@ -170,10 +170,10 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
   result.wall_s = Seconds(Clock::now() - start).count();
   if (!failure.empty()) {
     if (result.exit_code == 0) result.exit_code = kExitRuntimeError;
-    result.error = "[" + options.mode + "] " + failure + " (logs in " + options.mode_dir +
+    result.error = "[" + options.mode_label + "] " + failure + " (logs in " + options.mode_dir +
                    "/logs); exits: " + DescribeExits(exits);
   } else if (options.verbosity == Verbosity::kVerbose) {
-    std::printf("[%s] %s\n", options.mode.c_str(), DescribeExits(exits).c_str());
+    std::printf("[%s] %s\n", options.mode_label.c_str(), DescribeExits(exits).c_str());
   }
   return result;
 }

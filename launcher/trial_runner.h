@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "common/config/mode.h"
 #include "scenario.pb.h"
 
 namespace swarm::launcher {
@@ -10,8 +11,9 @@ enum class Verbosity { kQuiet, kNormal, kVerbose };
 
 struct TrialOptions {
   std::string scenario_file;   // the resolved scenario in the run folder
-  std::string mode;
-  std::string mode_dir;        // DIR/<mode>: results and logs
+  Mode mode = Mode::kImu;
+  std::string mode_label;      // the scenario's spelling of it: folder, results key, progress
+  std::string mode_dir;        // DIR/<mode_label>: results and logs
   std::string bin_dir;         // where world, agent and monitor are
   std::string run_id;          // DDS partition, unique per trial
   std::string dds_config;

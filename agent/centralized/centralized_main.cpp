@@ -11,6 +11,7 @@
 
 #include "agent/core/estimation/joint_pose_ekf.h"
 #include "agent/scenario_options.h"
+#include "common/config/mode.h"
 #include "common/config/pose_conversion.h"
 #include "common/config/scenario_loader.h"
 #include "common/dds/dds_error.h"
@@ -37,21 +38,82 @@ struct RobotFrame {
   std::vector<swarm_msg_PeerSighting> sightings;
 };
 
-int Run(const std::string& scenario_path, const std::string& run_id, const std::string& dds_config) {
-  const config::ScenarioLoadResult loaded = config::LoadScenario(scenario_path);
-  if (!loaded.scenario) {
-    spdlog::error("{}", loaded.error);
-    return kExitBadInput;
+RobotFrame FromFrameMsg(const swarm_msg_SensorFrame& f) {
+  return {f.step, f.stamp_s, f.encoder_left_rad, f.encoder_right_rad, f.imu_yaw_rad,
+          f.has_peer_fix, Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m), f.peer_fix_sigma_m,
+          std::vector<swarm_msg_PeerSighting>(f.sightings._buffer,
+                                              f.sightings._buffer + f.sightings._length)};
+}
+
+// The DDS side: every robot's frames in, every robot's estimate and lifecycle out.
+struct CentralizedIo {
+  CentralizedIo(const std::vector<int>& ids, const std::string& run_id,
+                const std::string& dds_config)
+      : participant(dds::kDomainId, dds_config, run_id),
+        estimate_topic(participant),
+        status_topic(participant),
+        estimates(participant, estimate_topic),
+        status(participant, status_topic),
+        statuses(participant, status_topic),
+        waitset(participant) {
+    for (const int id : ids) {
+      frame_topics.push_back(std::make_unique<dds::Topic<swarm_msg_SensorFrame>>(participant, id));
+      frames.push_back(
+          std::make_unique<dds::Reader<swarm_msg_SensorFrame>>(participant, *frame_topics.back()));
+      waitset.AttachReader(frames.back()->handle());
+    }
+    waitset.AttachReader(statuses.handle());
   }
-  const config::Scenario& scenario = *loaded.scenario;
-  const PipelineOptions options = PipelineOptionsFromScenario(scenario, AgentMode::kGreedyNaive);
+  dds::Participant participant;
+  std::vector<std::unique_ptr<dds::Topic<swarm_msg_SensorFrame>>> frame_topics;
+  std::vector<std::unique_ptr<dds::Reader<swarm_msg_SensorFrame>>> frames;
+  dds::Topic<swarm_msg_PoseEstimate> estimate_topic;
+  dds::Topic<swarm_msg_ProcessStatus> status_topic;
+  dds::Writer<swarm_msg_PoseEstimate> estimates;
+  dds::Writer<swarm_msg_ProcessStatus> status;
+  dds::Reader<swarm_msg_ProcessStatus> statuses;
+  dds::WaitSet waitset;
+};
+
+// The joint filter and what it needs of the scenario, one step at a time.
+class CentralizedFilter {
+ public:
+  explicit CentralizedFilter(const config::Scenario& scenario);
+
+  const std::vector<int>& ids() const { return ids_; }
+  // Every robot's frame of one step: predict each robot from its encoders, then one joint
+  // correction with every heading, fix and range-bearing of the step; publishes the estimates.
+  void Step(int64_t step, const std::map<int, RobotFrame>& frames,
+            const dds::Writer<swarm_msg_PoseEstimate>& estimates);
+  std::string Totals() const {
+    return fmt::format("fused {}, gated {}, rejected {}", fused_, gated_, rejected_);
+  }
+
+ private:
+  void Predict(int i, const RobotFrame& frame);
+  void Observe(int i, const RobotFrame& frame,
+               std::vector<estimation::JointObservation>* observations) const;
+
+  std::vector<int> ids_;
+  std::map<int, int> index_of_;
+  PipelineOptions options_;
+  estimation::MotionNoiseOptions motion_noise_;
+  Eigen::Matrix2d sensor_covariance_;
+  std::unique_ptr<estimation::JointPoseEkf> ekf_;
+  std::vector<double> last_left_, last_right_;
+  std::vector<bool> encoders_seen_;
+  int64_t fused_ = 0, gated_ = 0, rejected_ = 0;
+};
+
+CentralizedFilter::CentralizedFilter(const config::Scenario& scenario)
+    : options_(PipelineOptionsFromScenario(scenario, Mode::kCentralized)),
+      motion_noise_(options_.motion_noise),
+      sensor_covariance_(PeerSensorCovarianceFromScenario(scenario)) {
   std::vector<Pose2> starts;
   std::vector<Eigen::Matrix3d> covariances;
-  std::map<int, int> index_of;
-  std::vector<int> ids;
   for (const config::Robot& robot : scenario.robot()) {
-    index_of[robot.id()] = static_cast<int>(ids.size());
-    ids.push_back(robot.id());
+    index_of_[robot.id()] = static_cast<int>(ids_.size());
+    ids_.push_back(robot.id());
     starts.push_back(config::ToPose2(robot.start()));
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
   }
@@ -59,115 +121,106 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
   // else considered), so the white stand-in for it is dropped from Q: keeping both would
   // count the terrain's scale twice.
   const double wheel_scale_sigma = scenario.estimator().wheel_scale_sigma();
-  estimation::MotionNoiseOptions motion_noise = options.motion_noise;
-  if (wheel_scale_sigma > 0.0) motion_noise.scale_sigma = 0.0;
+  if (wheel_scale_sigma > 0.0) motion_noise_.scale_sigma = 0.0;
   // The agents' choice (kConsider unless the scenario estimates the scales).
-  estimation::JointPoseEkf ekf(starts, covariances, wheel_scale_sigma, options.wheel_scale_states);
-  const Eigen::Matrix2d sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
+  ekf_ = std::make_unique<estimation::JointPoseEkf>(starts, covariances, wheel_scale_sigma,
+                                                    options_.wheel_scale_states);
+  last_left_.assign(ids_.size(), 0.0);
+  last_right_.assign(ids_.size(), 0.0);
+  encoders_seen_.assign(ids_.size(), false);
+}
 
-  dds::Participant participant(dds::kDomainId, dds_config, run_id);
-  std::vector<std::unique_ptr<dds::Topic<swarm_msg_SensorFrame>>> frame_topics;
-  std::vector<std::unique_ptr<dds::Reader<swarm_msg_SensorFrame>>> frames;
-  dds::Topic<swarm_msg_PoseEstimate> estimate_topic(participant);
-  dds::Topic<swarm_msg_ProcessStatus> status_topic(participant);
-  dds::Writer<swarm_msg_PoseEstimate> estimates(participant, estimate_topic);
-  dds::Writer<swarm_msg_ProcessStatus> status(participant, status_topic);
-  dds::Reader<swarm_msg_ProcessStatus> statuses(participant, status_topic);
-  dds::WaitSet waitset(participant);
-  for (const int id : ids) {
-    frame_topics.push_back(std::make_unique<dds::Topic<swarm_msg_SensorFrame>>(participant, id));
-    frames.push_back(std::make_unique<dds::Reader<swarm_msg_SensorFrame>>(participant, *frame_topics.back()));
-    waitset.AttachReader(frames.back()->handle());
+void CentralizedFilter::Predict(int i, const RobotFrame& frame) {
+  const auto k = static_cast<size_t>(i);
+  if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
+    ++rejected_;  // hold robot i where it was rather than poison the joint state
+    return;
   }
-  waitset.AttachReader(statuses.handle());
-  // The world waits for one "agent ready" per robot: we stand in for all of them.
-  for (const int id : ids) {
-    dds::PublishStatus(status, swarm_msg_ROLE_AGENT, id, swarm_msg_STATE_READY, -1, 0.0);
+  if (!encoders_seen_[k]) {
+    encoders_seen_[k] = true;
+    last_left_[k] = frame.left_rad;
+    last_right_[k] = frame.right_rad;
   }
+  const estimation::WheelOdometry u{frame.left_rad - last_left_[k],
+                                    frame.right_rad - last_right_[k]};
+  last_left_[k] = frame.left_rad;
+  last_right_[k] = frame.right_rad;
+  ekf_->Predict(i, estimation::PredictMotion(ekf_->pose(i), u, options_.geometry, motion_noise_,
+                                             ekf_->wheel_scale(i)));
+}
 
+void CentralizedFilter::Observe(int i, const RobotFrame& frame,
+                                std::vector<estimation::JointObservation>* observations) const {
+  using Kind = estimation::JointObservation::Kind;
+  observations->push_back(
+      {Kind::kHeading, i, -1, Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
+       Eigen::MatrixXd::Constant(1, 1, options_.imu_sigma_rad * options_.imu_sigma_rad)});
+  if (frame.has_fix) {
+    observations->push_back({Kind::kPositionFix, i, -1, frame.fix,
+                             Eigen::Matrix2d::Identity() * frame.fix_sigma_m * frame.fix_sigma_m});
+  }
+  for (const swarm_msg_PeerSighting& sighting : frame.sightings) {
+    const auto target = index_of_.find(sighting.target_id);
+    if (target == index_of_.end()) continue;
+    observations->push_back({Kind::kRangeBearing, i, target->second,
+                             Eigen::Vector2d(sighting.range_m, sighting.bearing_rad),
+                             sensor_covariance_});
+  }
+}
+
+void CentralizedFilter::Step(int64_t step, const std::map<int, RobotFrame>& frames,
+                             const dds::Writer<swarm_msg_PoseEstimate>& estimates) {
+  std::vector<estimation::JointObservation> observations;
+  for (const auto& [id, frame] : frames) {
+    const int i = index_of_.at(id);
+    Predict(i, frame);
+    Observe(i, frame, &observations);
+  }
+  const estimation::CorrectionReport report = ekf_->Correct(observations, options_.gate_probability);
+  fused_ += report.fused;
+  gated_ += report.gated;
+  rejected_ += report.rejected_invalid;
+  for (const auto& [id, frame] : frames) {
+    const int i = index_of_.at(id);
+    swarm_msg_PoseEstimate msg{};
+    msg.robot_id = id;
+    msg.step = step;
+    msg.stamp_s = frame.stamp_s;
+    const Pose2 pose = ekf_->pose(i);
+    msg.x_m = pose[kX];
+    msg.y_m = pose[kY];
+    msg.theta_rad = pose[kTheta];
+    dds::CovarianceToMsg(ekf_->covariance(i), msg.covariance);
+    msg.fused_total = fused_;
+    msg.gated_total = gated_;
+    msg.rejected_total = rejected_;
+    estimates.Write(msg);
+  }
+}
+
+// Steps the filter until the world's last step, a long silence or a signal; returns the
+// last step processed.
+int64_t RunLoop(CentralizedIo& io, CentralizedFilter& filter) {
   std::map<int64_t, std::map<int, RobotFrame>> by_step;
-  std::vector<double> last_left(ids.size(), 0.0), last_right(ids.size(), 0.0);
-  std::vector<bool> encoders_seen(ids.size(), false);
   int64_t last_step = -1, final_step = -1;
   auto last_frame_time = Clock::now();
-  int64_t fused = 0, gated = 0, rejected = 0;
-
   while (!StopRequested()) {
-    waitset.Wait(std::chrono::milliseconds(100));
-    for (const auto& reader : frames) {
+    io.waitset.Wait(std::chrono::milliseconds(100));
+    for (const auto& reader : io.frames) {
       reader->TakeEach([&](const swarm_msg_SensorFrame& f) {
-        RobotFrame frame{f.step, f.stamp_s, f.encoder_left_rad, f.encoder_right_rad, f.imu_yaw_rad,
-                         f.has_peer_fix, Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m),
-                         f.peer_fix_sigma_m,
-                         std::vector<swarm_msg_PeerSighting>(f.sightings._buffer,
-                                                             f.sightings._buffer + f.sightings._length)};
-        by_step[f.step][f.robot_id] = std::move(frame);
+        by_step[f.step][f.robot_id] = FromFrameMsg(f);
       });
     }
-    statuses.TakeEach([&](const swarm_msg_ProcessStatus& s) {
+    io.statuses.TakeEach([&](const swarm_msg_ProcessStatus& s) {
       if (s.role == swarm_msg_ROLE_WORLD &&
           (s.state == swarm_msg_STATE_FINISHED || s.state == swarm_msg_STATE_FAILED)) {
         final_step = s.step;
       }
     });
     // A step is processed once every robot's frame of it is in: no loss, no latency.
-    while (!by_step.empty() && by_step.begin()->second.size() == ids.size()) {
-      const int64_t step = by_step.begin()->first;
-      const auto& step_frames = by_step.begin()->second;
-      std::vector<estimation::JointObservation> observations;
-      for (const auto& [id, frame] : step_frames) {
-        const int i = index_of.at(id);
-        if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
-          ++rejected;  // hold robot i where it was rather than poison the joint state
-        } else {
-          if (!encoders_seen[static_cast<size_t>(i)]) {
-            encoders_seen[static_cast<size_t>(i)] = true;
-            last_left[static_cast<size_t>(i)] = frame.left_rad;
-            last_right[static_cast<size_t>(i)] = frame.right_rad;
-          }
-          const estimation::WheelOdometry u{frame.left_rad - last_left[static_cast<size_t>(i)],
-                                            frame.right_rad - last_right[static_cast<size_t>(i)]};
-          last_left[static_cast<size_t>(i)] = frame.left_rad;
-          last_right[static_cast<size_t>(i)] = frame.right_rad;
-          ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise,
-                                                   ekf.wheel_scale(i)));
-        }
-        observations.push_back({estimation::JointObservation::Kind::kHeading, i, -1,
-                                Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
-                                Eigen::MatrixXd::Constant(1, 1, options.imu_sigma_rad * options.imu_sigma_rad)});
-        if (frame.has_fix) {
-          observations.push_back({estimation::JointObservation::Kind::kPositionFix, i, -1, frame.fix,
-                                  Eigen::Matrix2d::Identity() * frame.fix_sigma_m * frame.fix_sigma_m});
-        }
-        for (const swarm_msg_PeerSighting& sighting : frame.sightings) {
-          const auto target = index_of.find(sighting.target_id);
-          if (target == index_of.end()) continue;
-          observations.push_back({estimation::JointObservation::Kind::kRangeBearing, i, target->second,
-                                  Eigen::Vector2d(sighting.range_m, sighting.bearing_rad),
-                                  sensor_covariance});
-        }
-      }
-      const estimation::CorrectionReport report = ekf.Correct(observations, options.gate_probability);
-      fused += report.fused;
-      gated += report.gated;
-      rejected += report.rejected_invalid;
-      for (const auto& [id, frame] : step_frames) {
-        const int i = index_of.at(id);
-        swarm_msg_PoseEstimate msg{};
-        msg.robot_id = id;
-        msg.step = step;
-        msg.stamp_s = frame.stamp_s;
-        const Pose2 pose = ekf.pose(i);
-        msg.x_m = pose[kX];
-        msg.y_m = pose[kY];
-        msg.theta_rad = pose[kTheta];
-        dds::CovarianceToMsg(ekf.covariance(i), msg.covariance);
-        msg.fused_total = fused;
-        msg.gated_total = gated;
-        msg.rejected_total = rejected;
-        estimates.Write(msg);
-      }
-      last_step = step;
+    while (!by_step.empty() && by_step.begin()->second.size() == filter.ids().size()) {
+      filter.Step(by_step.begin()->first, by_step.begin()->second, io.estimates);
+      last_step = by_step.begin()->first;
       last_frame_time = Clock::now();
       by_step.erase(by_step.begin());
     }
@@ -175,13 +228,30 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
     const double idle_s = std::chrono::duration<double>(Clock::now() - last_frame_time).count();
     if ((final_step >= 0 && idle_s > 3.0) || idle_s > 60.0) break;
   }
-  estimates.WaitForAcks(std::chrono::seconds(5));
-  for (const int id : ids) {
-    dds::PublishStatus(status, swarm_msg_ROLE_AGENT, id, swarm_msg_STATE_FINISHED, last_step, 0.0);
+  return last_step;
+}
+
+int Run(const std::string& scenario_path, const std::string& run_id, const std::string& dds_config) {
+  const config::ScenarioLoadResult loaded = config::LoadScenario(scenario_path);
+  if (!loaded.scenario) {
+    spdlog::error("{}", loaded.error);
+    return kExitBadInput;
   }
-  status.WaitForAcks(std::chrono::seconds(2));
-  spdlog::info("centralized: {} robots, done at step {}: fused {}, gated {}, rejected {}", ids.size(),
-               last_step, fused, gated, rejected);
+  CentralizedFilter filter(*loaded.scenario);
+  CentralizedIo io(filter.ids(), run_id, dds_config);
+  // The world waits for one "agent ready" per robot: we stand in for all of them.
+  for (const int id : filter.ids()) {
+    dds::PublishStatus(io.status, swarm_msg_ROLE_AGENT, id, swarm_msg_STATE_READY, -1, 0.0);
+  }
+  const int64_t last_step = RunLoop(io, filter);
+  io.estimates.WaitForAcks(std::chrono::seconds(5));
+  for (const int id : filter.ids()) {
+    dds::PublishStatus(io.status, swarm_msg_ROLE_AGENT, id, swarm_msg_STATE_FINISHED, last_step,
+                       0.0);
+  }
+  io.status.WaitForAcks(std::chrono::seconds(2));
+  spdlog::info("centralized: {} robots, done at step {}: {}", filter.ids().size(), last_step,
+               filter.Totals());
   return StopRequested() ? kExitInterrupted : kExitOk;
 }
 

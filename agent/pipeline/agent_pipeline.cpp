@@ -4,13 +4,6 @@
 #include <cmath>
 
 namespace swarm::agent {
-namespace {
-
-bool IsGreedy(AgentMode mode) {
-  return mode == AgentMode::kGreedyNaive || mode == AgentMode::kGreedyCi;
-}
-
-}  // namespace
 
 AgentPipeline::AgentPipeline(const PipelineOptions& options, const Pose2& start_pose,
                              const Eigen::Matrix3d& start_covariance)
@@ -37,7 +30,7 @@ estimation::CorrectionReport AgentPipeline::FusePeerItems(const std::vector<Peer
             ? estimation::MakeTargetSideMeasurement(item.sighting, own, "peer_saw_us")
             : estimation::MakeDetectorSideMeasurement(item.sighting, own, "we_saw_peer"));
   }
-  if (options_.mode == AgentMode::kGreedyNaive) {
+  if (options_.mode == Mode::kGreedyNaive) {
     return ekf_.Correct(measurements_, options_.gate_probability);
   }
   // Covariance intersection: each peer measurement may share information with us (and with
@@ -73,7 +66,7 @@ estimation::CorrectionReport AgentPipeline::OwnStep(
   }
 
   measurements_.clear();
-  if (options_.mode != AgentMode::kOdometry) {
+  if (options_.mode != Mode::kOdometry) {
     measurements_.push_back(estimation::MakeHeadingMeasurement(imu_yaw_rad, options_.imu_sigma_rad));
   }
   if (IsGreedy(options_.mode) && peer_fix_xy_m) {

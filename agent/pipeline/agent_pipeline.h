@@ -10,8 +10,8 @@
 #include "agent/core/estimation/range_bearing.h"
 #include "agent/core/mapping/laser_scan.h"
 #include "agent/core/mapping/scan_mapper.h"
-#include "agent/pipeline/agent_mode.h"
 #include "agent/pipeline/peer_measurements.h"
+#include "common/config/mode.h"
 #include "common/geometry/diff_drive.h"
 
 namespace swarm::agent {
@@ -40,7 +40,7 @@ enum class LatePolicy {
 };
 
 struct PipelineOptions {
-  AgentMode mode = AgentMode::kGreedyNaive;
+  Mode mode = Mode::kGreedyNaive;  // an agent mode (IsAgentMode)
   double step_s = 0.032;
   DiffDriveGeometry geometry;
   estimation::MotionNoiseOptions motion_noise;

@@ -3,7 +3,6 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,9 +13,6 @@ namespace swarm::config {
 namespace {
 
 namespace pb = google::protobuf;
-
-constexpr std::array<const char*, 6> kModes = {"odometry",     "imu",       "greedy",
-                                             "greedy-naive", "greedy-ci", "centralized"};
 
 // Keeps the first parse error with its position (protobuf reports lines from 0).
 class FirstErrorCollector : public pb::io::ErrorCollector {
@@ -119,9 +115,9 @@ std::string Validate(const Scenario& s, const Locator& at) {
     }
   }
   for (int i = 0; i < s.mode_size(); ++i) {
-    if (!IsKnownMode(s.mode(i))) {
+    if (!ParseMode(s.mode(i))) {
       return at.At(s, "mode", i,
-                   "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModesList() + ")");
+                   "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModeNames() + ")");
     }
   }
   const RobotModel& m = s.robot_model();
@@ -180,17 +176,6 @@ std::string Validate(const Scenario& s, const Locator& at) {
 }
 
 }  // namespace
-
-bool IsKnownMode(const std::string& mode) {
-  for (const char* known : kModes) {
-    if (mode == known) return true;
-  }
-  return false;
-}
-
-const char* KnownModesList() {
-  return "odometry, imu, greedy, greedy-naive, greedy-ci, centralized";
-}
 
 ScenarioLoadResult ParseScenario(const std::string& text, const std::string& name) {
   ScenarioLoadResult result;

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "common/config/mode.h"
 #include "scenario.pb.h"
 
 namespace swarm::config {
@@ -23,10 +24,6 @@ ScenarioLoadResult ParseScenario(const std::string& text, const std::string& nam
 
 // Writes `scenario` in text format; returns "" or an error line.
 std::string WriteScenario(const Scenario& scenario, const std::string& path);
-
-// The agent modes every scenario may list.
-bool IsKnownMode(const std::string& mode);
-const char* KnownModesList();
 
 // Resolves `arena_file` against the scenario's folder.
 std::string ArenaPath(const Scenario& scenario, const std::string& scenario_directory);

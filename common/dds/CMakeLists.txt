@@ -4,6 +4,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml)
 configure_file(loopback_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/dds/loopback_config.h @ONLY)
 
-add_library(swarm_dds STATIC participant.cpp qos.cpp waitset.cpp)
+add_library(swarm_dds STATIC match_wait.cpp participant.cpp qos.cpp waitset.cpp)
 target_include_directories(swarm_dds PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(swarm_dds PUBLIC CycloneDDS::ddsc swarm_msgs PRIVATE swarm_warnings)

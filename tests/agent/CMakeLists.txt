@@ -14,3 +14,4 @@ swarm_add_test(agent_pipeline_test SOURCES pipeline/agent_pipeline_test.cpp LIBS
 swarm_add_test(stall_monitor_test SOURCES stall_monitor_test.cpp LIBS swarm_robot_mode)
 swarm_add_test(dead_reckoning_test SOURCES dead_reckoning_test.cpp LIBS swarm_robot_mode)
 swarm_add_test(frame_screen_test SOURCES frame_screen_test.cpp LIBS swarm_robot_mode)
+swarm_add_test(agent_step_test SOURCES agent_step_test.cpp LIBS swarm_agent_step)

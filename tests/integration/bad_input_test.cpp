@@ -107,6 +107,11 @@ TEST(BadInput, ProcessesRejectBadFlagsWithExitTwo) {
   }
   const auto result = testing::RunCommand(std::string(SWARM_BIN_DIR) + "/agent --id 1 --mode x --scenario y", 10);
   EXPECT_EQ(result.exit_code, 2) << result.output;
+  // A mode, but the centralized reference's, not an agent's.
+  const auto centralized = testing::RunCommand(
+      std::string(SWARM_BIN_DIR) + "/agent --id 1 --mode centralized --scenario y", 10);
+  EXPECT_EQ(centralized.exit_code, 2) << centralized.output;
+  EXPECT_NE(centralized.output.find("not an agent mode"), std::string::npos) << centralized.output;
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace {
 
 SweepResult Grid(double loss, double latency_ms, double rmse, bool ok = true) {
   SweepResult r;
-  r.cell = {"grid-" + std::to_string(loss) + "-" + std::to_string(latency_ms), "greedy-ci", loss,
+  r.cell = {"grid-" + std::to_string(loss) + "-" + std::to_string(latency_ms), Mode::kGreedyCi, loss,
             latency_ms, 1.0, "replay", "grid"};
   r.ok = ok;
   r.mean_rmse_m = rmse;
@@ -19,7 +19,7 @@ SweepResult Grid(double loss, double latency_ms, double rmse, bool ok = true) {
 }
 
 TEST(SweepTable, DefaultCellsCoverTheGridBurstsPoliciesAndBaselines) {
-  const auto cells = DefaultSweepCells("greedy-ci");
+  const auto cells = DefaultSweepCells(Mode::kGreedyCi);
   int grid = 0, burst = 0, policy = 0, baseline = 0;
   for (const SweepCell& cell : cells) {
     grid += cell.row == "grid";
@@ -46,7 +46,7 @@ TEST(SweepTable, WritesCsvMarkdownAndPlot) {
   const std::string dir = std::filesystem::temp_directory_path() / "swarm-sweep-table-test";
   std::filesystem::create_directories(dir);
   SweepResult imu;
-  imu.cell = {"baseline-imu", "imu", 0, 0, 1, "replay", "baseline"};
+  imu.cell = {"baseline-imu", Mode::kImu, 0, 0, 1, "replay", "baseline"};
   imu.ok = true;
   imu.mean_rmse_m = 0.1;
   ASSERT_EQ(WriteSweepOutputs(dir, {Grid(0.0, 0, 0.05), Grid(1.0, 0, 0.1), imu}), "");

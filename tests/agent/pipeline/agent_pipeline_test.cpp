@@ -6,7 +6,7 @@ namespace swarm::agent {
 namespace {
 
 PipelineOptions Options(
-    LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0,
+    LatePolicy policy, Mode mode = Mode::kGreedyNaive, double wheel_scale_sigma = 0.0,
     estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
   PipelineOptions options;
   options.wheel_scale_sigma = wheel_scale_sigma;
@@ -42,7 +42,7 @@ PeerGroup SeenAt(int64_t step) {
 }
 
 AgentPipeline Start(
-    LatePolicy policy, AgentMode mode = AgentMode::kGreedyNaive, double wheel_scale_sigma = 0.0,
+    LatePolicy policy, Mode mode = Mode::kGreedyNaive, double wheel_scale_sigma = 0.0,
     estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
   return AgentPipeline(Options(policy, mode, wheel_scale_sigma, wheel_scale_states),
                        Pose2(1.9, 0.1, 0.0), Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
@@ -51,7 +51,7 @@ AgentPipeline Start(
 // Runs steps 0..last; `group` arrives with the input of step `arrives_at`.
 AgentPipeline RunSteps(
     LatePolicy policy, std::optional<PeerGroup> group, int64_t arrives_at, int64_t last,
-    std::vector<LateFate>* fates = nullptr, AgentMode mode = AgentMode::kGreedyNaive,
+    std::vector<LateFate>* fates = nullptr, Mode mode = Mode::kGreedyNaive,
     double wheel_scale_sigma = 0.0,
     estimation::WheelScaleStates wheel_scale_states = estimation::WheelScaleStates::kConsider) {
   AgentPipeline pipeline = Start(policy, mode, wheel_scale_sigma, wheel_scale_states);
@@ -65,7 +65,7 @@ AgentPipeline RunSteps(
 }
 
 TEST(AgentPipeline, ReplayMakesALateMeasurementWorthAnOnTimeOne) {
-  for (const AgentMode mode : {AgentMode::kGreedyNaive, AgentMode::kGreedyCi}) {
+  for (const Mode mode : {Mode::kGreedyNaive, Mode::kGreedyCi}) {
     const AgentPipeline on_time = RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 15, nullptr, mode);
     std::vector<LateFate> fates;
     const AgentPipeline late = RunSteps(LatePolicy::kReplay, SeenAt(5), 9, 15, &fates, mode);
@@ -80,7 +80,7 @@ TEST(AgentPipeline, ReplayMakesALateMeasurementWorthAnOnTimeOne) {
 }
 
 TEST(AgentPipeline, ReplayIsExactWithWheelScaleConsiderStates) {
-  for (const AgentMode mode : {AgentMode::kGreedyNaive, AgentMode::kGreedyCi}) {
+  for (const Mode mode : {Mode::kGreedyNaive, Mode::kGreedyCi}) {
     const AgentPipeline on_time =
         RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 15, nullptr, mode, 0.0125);
     const AgentPipeline late = RunSteps(LatePolicy::kReplay, SeenAt(5), 9, 15, nullptr, mode, 0.0125);
@@ -95,7 +95,7 @@ TEST(AgentPipeline, ReplayIsExactWithWheelScaleConsiderStates) {
 
 TEST(AgentPipeline, ReplayIsExactWithEstimatedWheelScaleStates) {
   constexpr auto kEstimate = estimation::WheelScaleStates::kEstimate;
-  for (const AgentMode mode : {AgentMode::kGreedyNaive, AgentMode::kGreedyCi}) {
+  for (const Mode mode : {Mode::kGreedyNaive, Mode::kGreedyCi}) {
     const AgentPipeline on_time =
         RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 15, nullptr, mode, 0.0125, kEstimate);
     std::vector<LateFate> fates;
@@ -152,8 +152,8 @@ TEST(AgentPipeline, DroppedAndTooOldMeasurementsLeaveTheFilterAsWithout) {
 }
 
 TEST(AgentPipeline, PeerMeasurementsAreIgnoredOutsideGreedyModes) {
-  const AgentPipeline without = RunSteps(LatePolicy::kReplay, std::nullopt, 0, 10, nullptr, AgentMode::kImu);
-  const AgentPipeline with = RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 10, nullptr, AgentMode::kImu);
+  const AgentPipeline without = RunSteps(LatePolicy::kReplay, std::nullopt, 0, 10, nullptr, Mode::kImu);
+  const AgentPipeline with = RunSteps(LatePolicy::kReplay, SeenAt(5), 6, 10, nullptr, Mode::kImu);
   EXPECT_LT((with.pose() - without.pose()).norm(), 1e-15);
 }
 
