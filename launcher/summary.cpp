@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
+
+#include "common/config/mode.h"
 
 namespace swarm::launcher {
 namespace {
@@ -76,7 +80,7 @@ nlohmann::ordered_json BuildSummary(const std::string& scenario, uint64_t seed, 
                             double wall_s, const std::vector<nlohmann::ordered_json>& mode_metrics) {
   const nlohmann::ordered_json* odometry = nullptr;
   for (const nlohmann::ordered_json& metrics : mode_metrics) {
-    if (metrics["mode"] == "odometry") odometry = &metrics;
+    if (ParseMode(metrics["mode"].get<std::string>()) == Mode::kOdometry) odometry = &metrics;
   }
   nlohmann::ordered_json modes = nlohmann::ordered_json::object();
   for (const nlohmann::ordered_json& metrics : mode_metrics) {
@@ -89,7 +93,7 @@ nlohmann::ordered_json BuildSummary(const std::string& scenario, uint64_t seed, 
     entry["eta_percent"] = nullptr;
     AddConsistency(metrics["robots"], &entry);
     if (metrics.contains("comms")) entry["comms"] = metrics["comms"];
-    if (odometry != nullptr && mode != "odometry") {
+    if (odometry != nullptr && ParseMode(mode) != Mode::kOdometry) {
       const double baseline = WorstPeak((*odometry)["robots"]);
       if (baseline > 0.0) {
         entry["eta_percent"] = ErrorReductionPercent(entry["peak_m"].get<double>(), baseline);
@@ -147,7 +151,8 @@ std::string FormatTable(const nlohmann::ordered_json& summary) {
                   Cell(entry["nees_mean"], "%.2f").c_str(), Cell(entry["eta_percent"], "%.1f").c_str(),
                   Cell(entry["wall_s"], "%.1f").c_str(), band.c_str());
     table += line;
-    const bool greedy = mode.rfind("greedy", 0) == 0;
+    const std::optional<Mode> parsed = ParseMode(mode);
+    const bool greedy = parsed && IsGreedy(*parsed);
     if (greedy && entry.contains("comms") && entry["comms"].value("sent", int64_t{0}) > 0) {
       const auto& c = entry["comms"];
       const int64_t sent = c.value("sent", int64_t{0});

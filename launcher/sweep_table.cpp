@@ -141,12 +141,12 @@ std::string WriteSweepOutputs(const std::string& directory, const std::vector<Sw
         << "\">latency " << Fixed(latency, 0) << " ms</text>\n";
     legend_y += 18;
   }
-  for (const char* baseline : {"imu", "centralized"}) {
-    const SweepResult* r = Find(results, "baseline", baseline);
+  for (const Mode baseline : {Mode::kImu, Mode::kCentralized}) {
+    const SweepResult* r = Find(results, "baseline", ModeName(baseline));
     if (r == nullptr || !r->ok) continue;
     svg << "<line x1=\"" << kLeft << "\" x2=\"" << sx(1.0) << "\" y1=\"" << sy(r->mean_rmse_m)
         << "\" y2=\"" << sy(r->mean_rmse_m) << "\" stroke=\"#555\" stroke-dasharray=\"6 4\"/>\n"
-        << "<text x=\"" << sx(1.0) + 12 << "\" y=\"" << sy(r->mean_rmse_m) + 4 << "\">" << baseline
+        << "<text x=\"" << sx(1.0) + 12 << "\" y=\"" << sy(r->mean_rmse_m) + 4 << "\">" << ModeName(baseline)
         << "</text>\n";
   }
   svg << "</svg>\n";

@@ -30,38 +30,25 @@ class RecordingOutbox : public AgentOutbox {
   std::vector<int64_t> comms_steps;
 };
 
-// What a peer's AgentIo would hand over after the wire: the published types, read back.
+// What a peer's AgentIo hands over: the published types through the wire conversions.
 PeerEstimate AsReceived(const OwnEstimate& estimate) {
-  PeerEstimate received;
-  received.robot_id = estimate.robot_id;
-  received.step = estimate.step;
-  received.pose = estimate.pose;
-  received.covariance = estimate.covariance;
-  received.detected_ids.assign(estimate.detected_ids.begin(), estimate.detected_ids.end());
-  return received;
+  return FromEstimateMsg(ToEstimateMsg(estimate)).value();
 }
 
 DetectionOfUs AsReceived(const OwnDetection& detection) {
-  DetectionOfUs received;
-  received.detector_id = detection.detector_id;
-  received.step = detection.step;
-  received.range_bearing = Eigen::Vector2d(detection.range_m, detection.bearing_rad);
-  received.sensor_covariance =
-      Eigen::Vector2d(detection.range_sigma_m * detection.range_sigma_m,
-                      detection.bearing_sigma_rad * detection.bearing_sigma_rad)
-          .asDiagonal();
-  received.detector_pose = detection.detector_pose;
-  received.detector_covariance = detection.detector_covariance;
-  return received;
+  return FromDetectionMsg(ToDetectionMsg(detection)).value();
 }
 
 constexpr double kStepS = 0.032;
 
 // Three robots on the x axis, standing still: 1 at x = 0 (well known), 2 at x = 1, 3 at x = 3.
 // Robot 1 sees robot 2 (1 m ahead), robot 2 sees robot 3 (2 m ahead), robot 3 sees nobody.
-const std::map<int, double> kStartX = {{1, 0.0}, {2, 1.0}, {3, 3.0}};
-const std::map<int, std::vector<swarm_msg_PeerSighting>> kSightings = {
-    {1, {{2, 1.0, 0.0}}}, {2, {{3, 2.0, 0.0}}}, {3, {}}};
+double StartX(int id) { return id == 1 ? 0.0 : (id == 2 ? 1.0 : 3.0); }
+std::vector<swarm_msg_PeerSighting> Sightings(int id) {
+  if (id == 1) return {{2, 1.0, 0.0}};
+  if (id == 2) return {{3, 2.0, 0.0}};
+  return {};
+}
 
 AgentStepOptions Options(int id, Mode mode, bool trial) {
   AgentStepOptions options;
@@ -71,7 +58,7 @@ AgentStepOptions Options(int id, Mode mode, bool trial) {
   options.pipeline.grid.width_cells = 40;
   options.pipeline.grid.height_cells = 40;
   options.pipeline.grid.origin_m = Eigen::Vector2d(-0.4, -0.4);
-  options.start_pose = Pose2(kStartX.at(id), 0.0, 0.0);
+  options.start_pose = Pose2(StartX(id), 0.0, 0.0);
   const double sigma_m = id == 1 ? 0.01 : 0.5;
   options.start_covariance = Eigen::Vector3d(sigma_m * sigma_m, sigma_m * sigma_m, 1e-4).asDiagonal();
   options.robot_ids = {1, 2, 3};
@@ -88,7 +75,7 @@ OwnedSensorFrame Frame(int id, int64_t step) {
   sample.step = step;
   sample.stamp_s = kStepS * static_cast<double>(step);
   sample.lidar_angle_increment_rad = 0.01;
-  const std::vector<swarm_msg_PeerSighting>& sightings = kSightings.at(id);
+  const std::vector<swarm_msg_PeerSighting> sightings = Sightings(id);
   dds::BorrowSequence(sample.sightings, sightings);
   return Own(sample);
 }
@@ -249,9 +236,11 @@ TEST(AgentStepTest, TheVirtualChannelDecidesWhatMayBeFused) {
   two.Advance(0.0);
   EXPECT_EQ(two.last_step(), 1);  // the lockstep rule saw every arrival
   EXPECT_EQ(two.pipeline().totals().peer_fused, 0);  // the channel released none of them
-  ASSERT_NE(two.channel(), nullptr);
+  const comms::VirtualChannel* channel = two.channel();
+  ASSERT_NE(channel, nullptr);
+  const std::map<int, comms::LinkCounters> links = channel->links();
   int64_t dropped = 0;
-  for (const auto& [sender, counters] : two.channel()->links()) dropped += counters.dropped;
+  for (const auto& [sender, counters] : links) dropped += counters.dropped;
   EXPECT_EQ(dropped, 3);  // two estimates and one detection
 }
 
