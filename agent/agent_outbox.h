@@ -40,8 +40,8 @@ struct OwnDetection {
   Eigen::Matrix3d detector_covariance = Eigen::Matrix3d::Identity();
 };
 
-// Where an agent's step logic publishes. Calls come in the order the messages must reach
-// their readers (a step's detections before its estimate).
+// Where an agent's step logic publishes. Calls come in the order the messages are to be
+// written: a step's detections, then its estimate (which names whom the detections are of).
 class AgentOutbox {
  public:
   virtual ~AgentOutbox() = default;

@@ -3,7 +3,9 @@
 // One agent's step logic between its DDS adapter and its pipeline, with no DDS in it: which
 // peer messages may be fused and when, the lockstep rule, our sightings and estimate after
 // each step, the map schedule. The lockstep trial (agent_node) and the robot mode
-// (robot_node) both drive it; tests drive it with frames and each other's messages.
+// (robot_node) both drive it; tests drive it with frames and each other's messages. Its edge
+// types are the IDL's plain C structs for sensor frames (no DDS entity, no participant) and
+// the agent's own types for everything else.
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
