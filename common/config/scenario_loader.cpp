@@ -21,9 +21,6 @@ namespace {
 
 namespace pb = google::protobuf;
 
-constexpr std::array<const char*, 6> kModes = {"odometry",     "imu",       "greedy",
-                                               "greedy-naive", "greedy-ci", "centralized"};
-
 // The parser's message for a field a scenario may still use from an older schema, with where
 // the field lives now; "" for any other message.
 std::string MovedFieldHint(const std::string& message) {
@@ -86,8 +83,8 @@ std::string CheckRunFields(const Scenario& s, const FieldLocator& at, std::set<i
     if (pose_check.failed()) return pose_check.error();
   }
   for (int i = 0; i < s.mode_size(); ++i) {
-    check.Require(IsKnownMode(s.mode(i)), "mode",
-                  "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModesList() + ")", i);
+    check.Require(ParseMode(s.mode(i)).has_value(), "mode",
+                  "unknown mode \"" + s.mode(i) + "\" (known: " + KnownModeNames() + ")", i);
   }
   return check.error();
 }
@@ -114,17 +111,6 @@ std::string Validate(const Scenario& s, const FieldLocator& at) {
 }
 
 }  // namespace
-
-bool IsKnownMode(const std::string& mode) {
-  for (const char* known : kModes) {
-    if (mode == known) return true;
-  }
-  return false;
-}
-
-const char* KnownModesList() {
-  return "odometry, imu, greedy, greedy-naive, greedy-ci, centralized";
-}
 
 ScenarioLoadResult ParseScenario(const std::string& text, const std::string& name) {
   ScenarioLoadResult result;

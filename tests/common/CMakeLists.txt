@@ -6,3 +6,4 @@ swarm_add_test(scenario_loader_test SOURCES config/scenario_loader_test.cpp LIBS
 target_compile_definitions(scenario_loader_test PRIVATE
                            SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 swarm_add_test(mrclam_dataset_test SOURCES datasets/mrclam_dataset_test.cpp LIBS swarm_datasets)
+swarm_add_test(match_wait_test SOURCES dds/match_wait_test.cpp LIBS swarm_dds)
