@@ -20,8 +20,19 @@ StepInput ToStepInput(const swarm_msg_SensorFrame& frame, EncoderTracker& encode
   StepInput input;
   input.step = frame.step;
   input.stamp_s = frame.stamp_s;
-  input.odometry = encoders.Increment(frame.encoder_left_rad, frame.encoder_right_rad);
+  if (frame.odometry_kind == swarm_msg_ODOMETRY_VELOCITY) {
+    input.velocity = estimation::VelocityOdometry{frame.velocity_m_s, frame.turn_rate_rad_s,
+                                                  frame.velocity_interval_s};
+  } else {
+    input.odometry = encoders.Increment(frame.encoder_left_rad, frame.encoder_right_rad);
+  }
   input.imu_yaw_rad = frame.imu_yaw_rad;
+  input.has_imu = !frame.no_imu;
+  for (uint32_t i = 0; i < frame.landmark_sightings._length; ++i) {
+    const swarm_msg_LandmarkSighting& sighting = frame.landmark_sightings._buffer[i];
+    input.landmarks.push_back(
+        {sighting.landmark_id, Eigen::Vector2d(sighting.range_m, sighting.bearing_rad)});
+  }
   input.scan.angle_min_rad = frame.lidar_angle_min_rad;
   input.scan.angle_increment_rad = frame.lidar_angle_increment_rad;
   input.scan.ranges_m.assign(frame.lidar_ranges_m._buffer,
@@ -39,8 +50,11 @@ OwnedSensorFrame Own(const swarm_msg_SensorFrame& frame) {
   owned.ranges.assign(frame.lidar_ranges_m._buffer,
                       frame.lidar_ranges_m._buffer + frame.lidar_ranges_m._length);
   owned.sightings.assign(frame.sightings._buffer, frame.sightings._buffer + frame.sightings._length);
+  owned.landmark_sightings.assign(frame.landmark_sightings._buffer,
+                                  frame.landmark_sightings._buffer + frame.landmark_sightings._length);
   dds::BorrowSequence(owned.sample.lidar_ranges_m, owned.ranges);
   dds::BorrowSequence(owned.sample.sightings, owned.sightings);
+  dds::BorrowSequence(owned.sample.landmark_sightings, owned.landmark_sightings);
   return owned;
 }
 

@@ -22,6 +22,8 @@ struct EncoderTracker {
   estimation::WheelOdometry Increment(double left, double right);
 };
 
+// The frame's odometry (encoder increments by `encoders`, or its velocities), IMU heading
+// unless the frame says the robot has none, and its landmark readings.
 StepInput ToStepInput(const swarm_msg_SensorFrame& frame, EncoderTracker& encoders);
 
 // A frame taken from the reader, with the sequences it borrows copied so it can wait.
@@ -29,6 +31,7 @@ struct OwnedSensorFrame {
   swarm_msg_SensorFrame sample{};
   std::vector<float> ranges;
   std::vector<swarm_msg_PeerSighting> sightings;
+  std::vector<swarm_msg_LandmarkSighting> landmark_sightings;
 };
 OwnedSensorFrame Own(const swarm_msg_SensorFrame& frame);
 

@@ -42,6 +42,23 @@ PipelineOptions PipelineOptionsFromScenario(const config::Scenario& scenario, Ag
                                      : estimation::WheelScaleStates::kConsider;
     options.motion_noise.scale_sigma = 0.0;
   }
+  const config::VelocityOdometryNoise& velocity = scenario.velocity_noise();
+  options.velocity_noise.v_fraction = velocity.v_fraction();
+  options.velocity_noise.v_floor = velocity.v_floor_m_s();
+  options.velocity_noise.w_fraction = velocity.w_fraction();
+  options.velocity_noise.w_per_v = velocity.w_per_v();
+  options.velocity_noise.w_floor = velocity.w_floor_rad_s();
+  options.velocity_noise.v_gain = velocity.v_gain();
+  options.velocity_noise.w_gain = velocity.w_gain();
+  for (const config::Landmark& landmark : scenario.landmark()) {
+    KnownLandmark& known = options.landmarks[landmark.id()];
+    known.position_m = Eigen::Vector2d(landmark.x_m(), landmark.y_m());
+    known.covariance = Eigen::Vector2d(landmark.sigma_x_m() * landmark.sigma_x_m(),
+                                       landmark.sigma_y_m() * landmark.sigma_y_m())
+                           .asDiagonal();
+  }
+  // The landmarks are read by the camera that reads the peers.
+  options.landmark_sensor_covariance = PeerSensorCovarianceFromScenario(scenario);
   options.imu_sigma_rad = estimator.imu_sigma_rad();
   options.ci.one_weight_per_step = estimator.ci_one_weight_per_step();
   options.ci.correlation_bound = estimator.ci_correlation_bound();

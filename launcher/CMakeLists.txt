@@ -3,7 +3,7 @@ add_library(swarm_launcher_lib STATIC scenario_resolver.cpp process_group.cpp su
 target_include_directories(swarm_launcher_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(swarm_launcher_lib PRIVATE
                            SWARM_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-target_link_libraries(swarm_launcher_lib PUBLIC swarm_config swarm_world_core swarm_process
+target_link_libraries(swarm_launcher_lib PUBLIC swarm_config swarm_world_core swarm_replay_config swarm_process
                       nlohmann_json::nlohmann_json PRIVATE swarm_warnings)
 
 add_executable(swarm main.cpp)

@@ -55,8 +55,8 @@ int Run(int argc, char** argv) {
   swarm::FlagSet flags("swarm run", "Runs a scenario's modes and prints the comparison table.");
   flags.Add("--scenario", &scenario_name, "shipped scenario name or a scenario file");
   flags.Add("--mode", &mode,
-            "one mode (odometry, imu, greedy, greedy-naive, greedy-ci, centralized) or all (the "
-            "scenario's list)");
+            "one mode (odometry, imu, landmarks, greedy, greedy-naive, greedy-ci, centralized) or "
+            "all (the scenario's list)");
   flags.Add("--robots", &robots, "number of robots (extra ones get free start poses); 0: as in the scenario");
   flags.Add("--duration", &duration_s, "simulated seconds; 0: as in the scenario");
   flags.Add("--seed", &seed, "experiment seed; 0: as in the scenario");
@@ -73,6 +73,8 @@ int Run(int argc, char** argv) {
   flags.Add("--burst-length", &burst_length, "mean loss burst in messages (> 1: Gilbert-Elliott)");
   std::string late_policy;
   flags.Add("--late-policy", &late_policy, "late peer measurements: replay | as-current | drop (default: the scenario's, replay)");
+  std::string dataset;
+  flags.Add("--dataset", &dataset, "a replay scenario's dataset folder (e.g. the unpacked MRCLAM_Dataset6)");
   bool no_record = false;
   flags.Add("--no-record", &no_record, "do not write <mode>/recording.mcap (MCAP for Foxglove)");
   flags.Add("--quiet", &quiet, "print only the table and errors");
@@ -88,6 +90,7 @@ int Run(int argc, char** argv) {
   if (flags.WasSet("--jitter-ms")) overrides.jitter_ms = jitter_ms;
   if (flags.WasSet("--burst-length")) overrides.burst_length = burst_length;
   if (!late_policy.empty()) overrides.late_policy = late_policy;
+  if (!dataset.empty()) overrides.dataset = dataset;
   overrides.mode = mode;
   overrides.realtime = realtime;
   const auto resolved = swarm::launcher::ResolveScenario(scenario_name, overrides);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "common/config/scenario_loader.h"
+#include "replay/scenario_options.h"
 #include "world/core/arena.h"
 #include "world/core/random_streams.h"
 #include "world/core/ray_cast.h"
@@ -159,10 +160,22 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
       return result;
     }
   }
+  if (overrides.dataset) {
+    if (!s.has_replay()) {
+      result.error = "--dataset: scenario '" + s.name() + "' replays no dataset (it has no replay block)";
+      return result;
+    }
+    s.mutable_replay()->set_dataset_path(fs::absolute(*overrides.dataset).lexically_normal().string());
+  }
   if (overrides.robots) {
     const int count = *overrides.robots;
     if (count < 1 || count > 100) {
       result.error = "--robots must be in 1..100 (got " + std::to_string(count) + ")";
+      return result;
+    }
+    if (s.has_replay() && count > s.robot_size()) {
+      result.error = "--robots " + std::to_string(count) + ": a replay has only the dataset's " +
+                     std::to_string(s.robot_size()) + " robots";
       return result;
     }
     while (s.robot_size() > count) s.mutable_robot()->RemoveLast();
@@ -170,6 +183,15 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
       result.error = error;
       return result;
     }
+  }
+  if (s.has_replay()) {
+    replay::ReplayTimeline timeline;
+    if (const std::string error = replay::LoadReplay(s, loaded.directory, &timeline);
+        !error.empty()) {
+      result.error = error;
+      return result;
+    }
+    replay::FillScenarioFromReplay(timeline, replay::DatasetPath(s, loaded.directory), &s);
   }
   result.scenario = std::move(s);
   return result;

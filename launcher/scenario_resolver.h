@@ -21,6 +21,9 @@ struct ScenarioOverrides {
   std::optional<double> jitter_ms;
   std::optional<double> burst_length;
   std::optional<std::string> late_policy;  // replay | as-current | drop
+  // The dataset folder a replay scenario reads (its replay.dataset_path), relative to the
+  // working directory.
+  std::optional<std::string> dataset;
 };
 
 struct ResolvedScenario {
@@ -31,7 +34,9 @@ struct ResolvedScenario {
 
 // `name_or_path` is a shipped scenario name (scenarios/NAME.pbtxt) or a file path.
 // More robots than the file lists get start poses in free space, chosen deterministically
-// from the seed; fewer keep the first N.
+// from the seed; fewer keep the first N. A replay scenario is completed from its dataset
+// (robots' start poses, landmarks, duration: replay/scenario_options.h), which is read and
+// checked here, so a bad dataset is a bad-input error before anything starts.
 ResolvedScenario ResolveScenario(const std::string& name_or_path, const ScenarioOverrides& overrides);
 
 // Where the shipped scenarios are (the source tree's scenarios/ folder, or beside the binary).

@@ -119,8 +119,11 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
     agent.args.insert(agent.args.end(), {"--id", std::to_string(robot.id()), "--mode", options.mode});
     specs.push_back(agent);
   }
-  ChildSpec world{"world", options.bin_dir + "/world", common,
-                  options.mode_dir + "/logs/world.log", true};
+  // A replayed dataset stands in for the simulated world (replay/); to the others it is the
+  // world.
+  const std::string world_name = scenario.has_replay() ? "replay" : "world";
+  ChildSpec world{world_name, options.bin_dir + "/" + world_name, common,
+                  options.mode_dir + "/logs/" + world_name + ".log", true};
   specs.push_back(world);
   for (const ChildSpec& spec : specs) {
     if (const std::string error = group.Spawn(spec); !error.empty()) {
@@ -146,7 +149,7 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
     for (const ChildExit& exit : group.Reap()) {
       exits.push_back(exit);
       if (exit.signaled || exit.exit_code != 0) failure = exit.Describe();
-      if (exit.name == "world") world_done_at = Clock::now();
+      if (exit.name == world_name) world_done_at = Clock::now();
     }
     if (StopRequested()) {
       failure = "interrupted by signal " + std::to_string(StopSignalNumber());
@@ -158,7 +161,7 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
     }
     // After the world, the others have this long to write their results and leave.
     if (failure.empty() && Seconds(Clock::now() - world_done_at).count() > 30.0) {
-      failure = "agents or monitor did not exit within 30 s after the world";
+      failure = "agents or monitor did not exit within 30 s after the " + world_name;
       result.exit_code = kExitTimeout;
     }
     if (!failure.empty()) {

@@ -246,8 +246,9 @@ int RunMonitorNode(const MonitorNodeOptions& options) {
     }
   }
   for (const auto& [id, s] : stats) {
-    spdlog::info("monitor [{}] robot {}: peak {:.3f} m, rmse {:.3f} m, final {:.3f} m, {} samples",
-                 options.mode, id, s.peak_m, s.rmse_m, s.final_m, s.samples);
+    spdlog::info("monitor [{}] robot {}: peak {:.3f} m, rmse {:.3f} m, final {:.3f} m, {} samples "
+                 "scored, {} without truth", options.mode, id, s.peak_m, s.rmse_m, s.final_m,
+                 s.samples, s.unscored_samples);
   }
   if (final_step < 0 && exit_code == kExitOk) exit_code = kExitRuntimeError;
   dds::PublishStatus(status, swarm_msg_ROLE_MONITOR, -1,

@@ -35,7 +35,30 @@ struct RobotFrame {
   Eigen::Vector2d fix = Eigen::Vector2d::Zero();
   double fix_sigma_m = 0.0;
   std::vector<swarm_msg_PeerSighting> sightings;
+  bool velocity = false;  // velocity odometry instead of encoders
+  estimation::VelocityOdometry velocity_odometry;
+  bool has_imu = true;
+  std::vector<swarm_msg_LandmarkSighting> landmarks;
 };
+
+RobotFrame FromMsg(const swarm_msg_SensorFrame& f) {
+  RobotFrame frame;
+  frame.step = f.step;
+  frame.stamp_s = f.stamp_s;
+  frame.left_rad = f.encoder_left_rad;
+  frame.right_rad = f.encoder_right_rad;
+  frame.imu_yaw_rad = f.imu_yaw_rad;
+  frame.has_fix = f.has_peer_fix;
+  frame.fix = Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m);
+  frame.fix_sigma_m = f.peer_fix_sigma_m;
+  frame.sightings.assign(f.sightings._buffer, f.sightings._buffer + f.sightings._length);
+  frame.velocity = f.odometry_kind == swarm_msg_ODOMETRY_VELOCITY;
+  frame.velocity_odometry = {f.velocity_m_s, f.turn_rate_rad_s, f.velocity_interval_s};
+  frame.has_imu = !f.no_imu;
+  frame.landmarks.assign(f.landmark_sightings._buffer,
+                         f.landmark_sightings._buffer + f.landmark_sightings._length);
+  return frame;
+}
 
 int Run(const std::string& scenario_path, const std::string& run_id, const std::string& dds_config) {
   const config::ScenarioLoadResult loaded = config::LoadScenario(scenario_path);
@@ -54,6 +77,19 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
     ids.push_back(robot.id());
     starts.push_back(config::ToPose2(robot.start()));
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
+  }
+  // The surveyed landmarks join the joint state as robots that never move, with the survey's
+  // covariance (the heading is unobserved and irrelevant: 1 rad): their sightings are then
+  // range-bearing observations between two states, and the survey's error, shared by every
+  // robot that sees the landmark, is carried with its true cross-correlations.
+  std::map<int, int> landmark_index;
+  for (const auto& [id, landmark] : options.landmarks) {
+    landmark_index[id] = static_cast<int>(starts.size());
+    starts.push_back(Pose2(landmark.position_m.x(), landmark.position_m.y(), 0.0));
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+    // A floor keeps an exactly surveyed landmark's block positive definite.
+    covariance.topLeftCorner<2, 2>() = landmark.covariance + Eigen::Matrix2d::Identity() * 1e-12;
+    covariances.push_back(covariance);
   }
   // The bias is carried by wheel-scale states (estimated when the agents estimate theirs,
   // else considered), so the white stand-in for it is dropped from Q: keeping both would
@@ -95,14 +131,7 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
   while (!StopRequested()) {
     waitset.Wait(std::chrono::milliseconds(100));
     for (const auto& reader : frames) {
-      reader->TakeEach([&](const swarm_msg_SensorFrame& f) {
-        RobotFrame frame{f.step, f.stamp_s, f.encoder_left_rad, f.encoder_right_rad, f.imu_yaw_rad,
-                         f.has_peer_fix, Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m),
-                         f.peer_fix_sigma_m,
-                         std::vector<swarm_msg_PeerSighting>(f.sightings._buffer,
-                                                             f.sightings._buffer + f.sightings._length)};
-        by_step[f.step][f.robot_id] = std::move(frame);
-      });
+      reader->TakeEach([&](const swarm_msg_SensorFrame& f) { by_step[f.step][f.robot_id] = FromMsg(f); });
     }
     statuses.TakeEach([&](const swarm_msg_ProcessStatus& s) {
       if (s.role == swarm_msg_ROLE_WORLD &&
@@ -117,7 +146,15 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
       std::vector<estimation::JointObservation> observations;
       for (const auto& [id, frame] : step_frames) {
         const int i = index_of.at(id);
-        if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
+        if (frame.velocity) {
+          const estimation::VelocityOdometry& u = frame.velocity_odometry;
+          if (!std::isfinite(u.v_mps) || !std::isfinite(u.w_radps) || !std::isfinite(u.dt_s) ||
+              u.dt_s < 0.0) {
+            ++rejected;
+          } else if (u.dt_s > 0.0) {
+            ekf.Predict(i, u, options.velocity_noise);
+          }
+        } else if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
           ++rejected;  // hold robot i where it was rather than poison the joint state
         } else {
           if (!encoders_seen[static_cast<size_t>(i)]) {
@@ -132,9 +169,22 @@ int Run(const std::string& scenario_path, const std::string& run_id, const std::
           ekf.Predict(i, estimation::PredictMotion(ekf.pose(i), u, options.geometry, motion_noise,
                                                    ekf.wheel_scale(i)));
         }
-        observations.push_back({estimation::JointObservation::Kind::kHeading, i, -1,
-                                Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
-                                Eigen::MatrixXd::Constant(1, 1, options.imu_sigma_rad * options.imu_sigma_rad)});
+        if (frame.has_imu) {
+          observations.push_back({estimation::JointObservation::Kind::kHeading, i, -1,
+                                  Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
+                                  Eigen::MatrixXd::Constant(1, 1, options.imu_sigma_rad * options.imu_sigma_rad)});
+        }
+        for (const swarm_msg_LandmarkSighting& sighting : frame.landmarks) {
+          const auto landmark = landmark_index.find(sighting.landmark_id);
+          if (landmark == landmark_index.end()) {
+            ++rejected;  // not on the map
+            continue;
+          }
+          observations.push_back({estimation::JointObservation::Kind::kRangeBearing, i,
+                                  landmark->second,
+                                  Eigen::Vector2d(sighting.range_m, sighting.bearing_rad),
+                                  options.landmark_sensor_covariance});
+        }
         if (frame.has_fix) {
           observations.push_back({estimation::JointObservation::Kind::kPositionFix, i, -1, frame.fix,
                                   Eigen::Matrix2d::Identity() * frame.fix_sigma_m * frame.fix_sigma_m});

@@ -4,7 +4,9 @@ namespace swarm::agent {
 
 std::optional<AgentMode> ParseAgentMode(const std::string& name) {
   if (name == "odometry") return AgentMode::kOdometry;
-  if (name == "imu") return AgentMode::kImu;
+  // The robot's own absolute sensors only: the IMU where the robot has one (simulation), the
+  // surveyed landmarks where it has those (a replayed dataset); both where both.
+  if (name == "imu" || name == "landmarks") return AgentMode::kImu;
   // "greedy" is the paper's name: fuse everything, independence assumed.
   if (name == "greedy" || name == "greedy-naive") return AgentMode::kGreedyNaive;
   if (name == "greedy-ci") return AgentMode::kGreedyCi;

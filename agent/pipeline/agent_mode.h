@@ -8,7 +8,8 @@ namespace swarm::agent {
 // The paper's three test cases, as agent modes.
 enum class AgentMode {
   kOdometry,  // dead reckoning from the wheel encoders only
-  kImu,       // EKF: odometry prediction + IMU heading update every step
+  kImu,       // EKF: odometry prediction + the robot's own absolute sensors (IMU heading,
+              // surveyed landmarks) every step; "imu" and "landmarks" name it
   kGreedyNaive,  // kImu plus every peer measurement available at the step, in one stacked
                  // correction, peers' estimates taken as independent of ours (the paper's)
   kGreedyCi,     // the same measurements, each fused by covariance intersection: consistent

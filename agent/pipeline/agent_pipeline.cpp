@@ -61,28 +61,66 @@ void AgentPipeline::FuseEntry(HistoryEntry& entry) {
       std::max(entry.peer_counted.rejected_invalid, report.rejected_invalid);
 }
 
-estimation::CorrectionReport AgentPipeline::OwnStep(
-    const estimation::WheelOdometry& odometry, double imu_yaw_rad,
-    const std::optional<Eigen::Vector2d>& peer_fix_xy_m, double peer_fix_sigma_m) {
-  estimation::CorrectionReport odometry_report;
-  if (std::isfinite(odometry.left_rad) && std::isfinite(odometry.right_rad)) {
-    ekf_.Predict(estimation::PredictMotion(ekf_.state(), odometry, options_.geometry,
+AgentPipeline::OwnReadings AgentPipeline::OwnReadingsOf(const StepInput& input) {
+  OwnReadings own;
+  own.odometry = input.odometry;
+  own.velocity = input.velocity;
+  if (input.has_imu) own.imu_yaw_rad = input.imu_yaw_rad;
+  own.peer_fix_xy_m = input.peer_fix_xy_m;
+  own.peer_fix_sigma_m = input.peer_fix_sigma_m;
+  own.landmarks = input.landmarks;
+  return own;
+}
+
+estimation::CorrectionReport AgentPipeline::OwnStep(const OwnReadings& own) {
+  estimation::CorrectionReport refused;
+  if (own.velocity) {
+    const estimation::VelocityOdometry& u = *own.velocity;
+    if (!std::isfinite(u.v_mps) || !std::isfinite(u.w_radps) || !std::isfinite(u.dt_s) ||
+        u.dt_s < 0.0) {
+      refused.rejected_invalid = 1;  // hold the state rather than poison it
+    } else if (u.dt_s > 0.0) {
+      ekf_.Predict(u, options_.velocity_noise);
+    }
+  } else if (std::isfinite(own.odometry.left_rad) && std::isfinite(own.odometry.right_rad)) {
+    ekf_.Predict(estimation::PredictMotion(ekf_.state(), own.odometry, options_.geometry,
                                            options_.motion_noise, ekf_.wheel_scale()));
   } else {
-    odometry_report.rejected_invalid = 1;  // hold the state rather than poison it
+    refused.rejected_invalid = 1;  // hold the state rather than poison it
   }
 
   measurements_.clear();
   if (options_.mode != AgentMode::kOdometry) {
-    measurements_.push_back(estimation::MakeHeadingMeasurement(imu_yaw_rad, options_.imu_sigma_rad));
+    if (own.imu_yaw_rad) {
+      measurements_.push_back(
+          estimation::MakeHeadingMeasurement(*own.imu_yaw_rad, options_.imu_sigma_rad));
+    }
+    for (const LandmarkReading& reading : own.landmarks) {
+      const auto known = options_.landmarks.find(reading.landmark_id);
+      if (known == options_.landmarks.end()) {
+        ++refused.rejected_invalid;  // not on our map: nothing to measure against
+        continue;
+      }
+      // The survey's error is the landmark's own, independent of our estimate: the whole R
+      // (camera noise plus the survey carried through the Jacobian) is fused as independent.
+      Eigen::Matrix3d survey = Eigen::Matrix3d::Identity();  // the heading column is zero
+      survey.topLeftCorner<2, 2>() = known->second.covariance;
+      estimation::Measurement measurement = estimation::MakeDetectorSideMeasurement(
+          {reading.range_bearing, options_.landmark_sensor_covariance,
+           Pose2(known->second.position_m.x(), known->second.position_m.y(), 0.0), survey},
+          ekf_.state(), "landmark");
+      measurement.R_shared.resize(0, 0);
+      measurement.shared_source.reset();
+      measurements_.push_back(std::move(measurement));
+    }
   }
-  if (IsGreedy(options_.mode) && peer_fix_xy_m) {
-    const double variance = peer_fix_sigma_m * peer_fix_sigma_m;
+  if (IsGreedy(options_.mode) && own.peer_fix_xy_m) {
+    const double variance = own.peer_fix_sigma_m * own.peer_fix_sigma_m;
     measurements_.push_back(estimation::MakePositionFix(
-        *peer_fix_xy_m, Eigen::Matrix2d::Identity() * variance, "peer_fix"));
+        *own.peer_fix_xy_m, Eigen::Matrix2d::Identity() * variance, "peer_fix"));
   }
   estimation::CorrectionReport report = ekf_.Correct(measurements_, options_.gate_probability);
-  report.rejected_invalid += odometry_report.rejected_invalid;
+  report.rejected_invalid += refused.rejected_invalid;
   return report;
 }
 
@@ -106,7 +144,7 @@ void AgentPipeline::Replay(size_t from_index) {
   for (size_t i = from_index; i < history_.size(); ++i) {
     HistoryEntry& entry = history_[i];
     if (i > from_index) {
-      OwnStep(entry.odometry, entry.imu_yaw_rad, entry.peer_fix_xy_m, entry.peer_fix_sigma_m);
+      OwnStep(entry.own);
       SaveFilterState(&entry);
       ++totals_.replayed_steps;
     }
@@ -143,26 +181,25 @@ std::vector<LateFate> AgentPipeline::Process(const StepInput& input) {
     }
   }
 
-  Count(OwnStep(input.odometry, input.imu_yaw_rad, input.peer_fix_xy_m, input.peer_fix_sigma_m),
-        false);
+  OwnReadings own = OwnReadingsOf(input);
+  Count(OwnStep(own), false);
   if (IsGreedy(options_.mode)) {
     HistoryEntry entry;
     entry.step = input.step;
     SaveFilterState(&entry);
-    entry.odometry = input.odometry;
-    entry.imu_yaw_rad = input.imu_yaw_rad;
-    entry.peer_fix_xy_m = input.peer_fix_xy_m;
-    entry.peer_fix_sigma_m = input.peer_fix_sigma_m;
+    entry.own = std::move(own);
     history_.push_back(std::move(entry));
     while (history_.size() > static_cast<size_t>(std::max(0, options_.history_steps)) + 1) {
       history_.pop_front();
     }
   }
 
-  // The turn rate that suspends mapping comes from the encoders: it is what the robot knows.
+  // The turn rate that suspends mapping comes from the odometry: it is what the robot knows.
   const double turn_rate_rad_s =
-      options_.geometry.wheel_radius_m * (input.odometry.right_rad - input.odometry.left_rad) /
-      (options_.geometry.wheel_base_m * options_.step_s);
+      input.velocity ? input.velocity->w_radps
+                     : options_.geometry.wheel_radius_m *
+                           (input.odometry.right_rad - input.odometry.left_rad) /
+                           (options_.geometry.wheel_base_m * options_.step_s);
   const auto insert =
       mapper_.Insert(ekf_.state(), turn_rate_rad_s, input.scan, input.peer_positions_m);
   if (insert.outcome == mapping::ScanMapper::Outcome::kInserted) {

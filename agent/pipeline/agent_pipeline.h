@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <deque>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -16,13 +17,30 @@
 
 namespace swarm::agent {
 
+// A surveyed landmark our camera saw: (range [m], bearing [rad]) in our frame.
+struct LandmarkReading {
+  int landmark_id = 0;
+  Eigen::Vector2d range_bearing = Eigen::Vector2d::Zero();
+};
+
+// A landmark of the robots' map: its surveyed position and the survey's covariance.
+struct KnownLandmark {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // symmetric, >= 0
+};
+
 // Everything one step of one robot brings in. The agent does not know whether it comes from
 // the world process, a log or a robot's drivers.
 struct StepInput {
   int64_t step = 0;
   double stamp_s = 0.0;
   estimation::WheelOdometry odometry{0.0, 0.0};  // encoder increments since the last step
+  // A robot that reports body velocities instead of encoders: replaces `odometry` when set
+  // (dt_s 0, a first frame, predicts nothing).
+  std::optional<estimation::VelocityOdometry> velocity;
   double imu_yaw_rad = 0.0;                      // world-frame heading
+  bool has_imu = true;                           // false: imu_yaw_rad is no reading
+  std::vector<LandmarkReading> landmarks;        // surveyed landmarks seen at this step
   mapping::LaserScan scan;
   std::optional<Eigen::Vector2d> peer_fix_xy_m;  // the paper's proxy fix, world frame
   double peer_fix_sigma_m = 0.0;
@@ -44,6 +62,11 @@ struct PipelineOptions {
   double step_s = 0.032;
   DiffDriveGeometry geometry;
   estimation::MotionNoiseOptions motion_noise;
+  estimation::VelocityNoiseOptions velocity_noise;  // for StepInput::velocity
+  // The map our camera's landmark readings refer to, by id, and the camera's R for them,
+  // diag(range^2, bearing^2). A reading of a landmark not in it is refused, counted.
+  std::map<int, KnownLandmark> landmarks;
+  Eigen::Matrix2d landmark_sensor_covariance = Eigen::Matrix2d::Identity() * 1e-4;
   // > 0: the EKF carries states for the wheels' scale errors with this prior (1 sigma,
   // fraction of travel), considered or estimated, and motion_noise.scale_sigma should be 0.
   // 0: none.
@@ -76,8 +99,11 @@ struct LateFate {
   bool fused = false;  // false: too old for the history (or the policy drops late ones)
 };
 
-// One agent's estimation and mapping, step by step: predict from the wheel encoders, then one
-// greedy correction with every measurement the step brought, then map with the new estimate.
+// One agent's estimation and mapping, step by step: predict from the odometry (wheel
+// encoders or body velocities), then one greedy correction with every measurement the step
+// brought, then map with the new estimate. The robot's own absolute sensors (IMU heading,
+// surveyed landmarks, the proxy fix) are fused as independent measurements in every mode but
+// odometry; peers' measurements in the greedy modes.
 class AgentPipeline {
  public:
   AgentPipeline(const PipelineOptions& options, const Pose2& start_pose,
@@ -98,24 +124,29 @@ class AgentPipeline {
  private:
   // One processed step, kept so a late measurement can be fused at its stamp and the steps
   // after it re-applied.
+  // The robot's own readings of one step: what OwnStep fuses (and a replay re-applies).
+  struct OwnReadings {
+    estimation::WheelOdometry odometry{0.0, 0.0};
+    std::optional<estimation::VelocityOdometry> velocity;
+    std::optional<double> imu_yaw_rad;
+    std::optional<Eigen::Vector2d> peer_fix_xy_m;
+    double peer_fix_sigma_m = 0.0;
+    std::vector<LandmarkReading> landmarks;
+  };
+  static OwnReadings OwnReadingsOf(const StepInput& input);
+
   struct HistoryEntry {
     int64_t step = 0;
     Pose2 pose;                    // after this step's own corrections, before its peer items
     estimation::AugmentedCovariance covariance;  // all of it, the wheel-scale states' part too
     Eigen::Vector2d wheel_scale = Eigen::Vector2d::Zero();  // their estimate, if any
-    estimation::WheelOdometry odometry{0.0, 0.0};
-    double imu_yaw_rad = 0.0;
-    std::optional<Eigen::Vector2d> peer_fix_xy_m;
-    double peer_fix_sigma_m = 0.0;
+    OwnReadings own;
     std::vector<PeerItem> peer_items;  // every peer measurement stamped at this step
     estimation::CorrectionReport peer_counted;  // what of them the totals already hold
   };
 
-  // Predict from the encoders, then correct with IMU heading and proxy fix.
-  estimation::CorrectionReport OwnStep(const estimation::WheelOdometry& odometry,
-                                       double imu_yaw_rad,
-                                       const std::optional<Eigen::Vector2d>& peer_fix_xy_m,
-                                       double peer_fix_sigma_m);
+  // Predict from the odometry, then correct with IMU heading, landmarks and proxy fix.
+  estimation::CorrectionReport OwnStep(const OwnReadings& own);
   estimation::CorrectionReport FusePeerItems(const std::vector<PeerItem>& items);
   // Fuses `entry`'s peer items onto the current state; counts only what is new.
   void FuseEntry(HistoryEntry& entry);

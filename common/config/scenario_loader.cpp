@@ -15,7 +15,7 @@ namespace {
 
 namespace pb = google::protobuf;
 
-constexpr std::array<const char*, 6> kModes = {"odometry",     "imu",       "greedy",
+constexpr std::array<const char*, 7> kModes = {"odometry",     "imu",       "landmarks", "greedy",
                                              "greedy-naive", "greedy-ci", "centralized"};
 
 // Keeps the first parse error with its position (protobuf reports lines from 0).
@@ -189,7 +189,7 @@ bool IsKnownMode(const std::string& mode) {
 }
 
 const char* KnownModesList() {
-  return "odometry, imu, greedy, greedy-naive, greedy-ci, centralized";
+  return "odometry, imu, landmarks, greedy, greedy-naive, greedy-ci, centralized";
 }
 
 ScenarioLoadResult ParseScenario(const std::string& text, const std::string& name) {

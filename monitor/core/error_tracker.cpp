@@ -155,6 +155,7 @@ std::map<int, RobotErrorStats> ErrorTracker::Stats() const {
       ++stats[snapshot[i]->robot_id].relative_samples;
     }
   }
+  for (const auto& [key, estimate] : pending_estimate_) ++stats[key.first].unscored_samples;
   for (auto& [id, s] : stats) {
     s.relative_rmse_m = s.relative_samples > 0
                             ? std::sqrt(sum_sq_relative[id] / s.relative_samples)

@@ -43,6 +43,9 @@ struct RobotErrorStats {
   double relative_rmse_m = 0.0;
   int relative_samples = 0;
   int samples = 0;
+  // Sampled estimates whose step has no truth (a replayed dataset's Vicon ends early or has
+  // gaps): not scored, and not in `samples`.
+  int unscored_samples = 0;
   int64_t fused = 0;     // from the robot's last estimate
   int64_t gated = 0;
   int64_t rejected = 0;

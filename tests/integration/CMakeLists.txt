@@ -44,3 +44,18 @@ target_compile_definitions(robot_mode_test PRIVATE
                            SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(robot_mode_test agent)
 set_tests_properties(robot_mode_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+
+# The MR.CLAM replay (issue 15) on the committed 120 s excerpt of dataset 6, every mode.
+set(SWARM_EXCERPT_DIR "${PROJECT_SOURCE_DIR}/tests/data/mrclam6-excerpt")
+swarm_add_test(replay_trial_test SOURCES replay_trial_test.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS integration WHOLE)
+target_compile_definitions(replay_trial_test PRIVATE SWARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           SWARM_EXCERPT_DIR="${SWARM_EXCERPT_DIR}")
+add_dependencies(replay_trial_test swarm replay agent monitor centralized)
+set_tests_properties(replay_trial_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 700)
+
+swarm_add_test(replay_bad_input_test SOURCES replay_bad_input_test.cpp LABELS integration)
+target_compile_definitions(replay_bad_input_test PRIVATE SWARM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+                           SWARM_EXCERPT_DIR="${SWARM_EXCERPT_DIR}")
+add_dependencies(replay_bad_input_test swarm replay)
