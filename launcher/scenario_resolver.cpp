@@ -4,6 +4,7 @@
 #include <random>
 
 #include "common/config/scenario_loader.h"
+#include "replay/scenario_options.h"
 #include "world/arena_file.h"
 #include "world/core/random_streams.h"
 #include "world/core/ray_cast.h"
@@ -181,9 +182,30 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     result.error = error;
     return result;
   }
+  if (overrides.dataset) {
+    if (!s.has_replay()) {
+      result.error = "--dataset: scenario '" + s.name() + "' replays no dataset (it has no replay block)";
+      return result;
+    }
+    s.mutable_replay()->set_dataset_path(fs::absolute(*overrides.dataset).lexically_normal().string());
+  }
+  if (s.has_replay() && overrides.robots && *overrides.robots > s.robot_size()) {
+    result.error = "--robots " + std::to_string(*overrides.robots) + ": a replay has only the dataset's " +
+                   std::to_string(s.robot_size()) + " robots";
+    return result;
+  }
   if (std::string error = ApplyRobotCount(overrides, *arena.arena, s); !error.empty()) {
     result.error = error;
     return result;
+  }
+  if (s.has_replay()) {
+    replay::ReplayTimeline timeline;
+    if (const std::string error = replay::LoadReplay(s, loaded.directory, &timeline);
+        !error.empty()) {
+      result.error = error;
+      return result;
+    }
+    replay::FillScenarioFromReplay(timeline, replay::DatasetPath(s, loaded.directory), &s);
   }
   result.scenario = std::move(s);
   return result;

@@ -244,8 +244,9 @@ int WriteResults(const MonitorNodeOptions& options, const config::Scenario& scen
     }
   }
   for (const auto& [id, s] : stats) {
-    spdlog::info("monitor [{}] robot {}: peak {:.3f} m, rmse {:.3f} m, final {:.3f} m, {} samples",
-                 options.mode, id, s.peak_m, s.rmse_m, s.final_m, s.samples);
+    spdlog::info("monitor [{}] robot {}: peak {:.3f} m, rmse {:.3f} m, final {:.3f} m, {} samples "
+                 "scored, {} without truth",
+                 options.mode, id, s.peak_m, s.rmse_m, s.final_m, s.samples, s.unscored_samples);
   }
   return exit_code;
 }

@@ -36,13 +36,29 @@ struct RobotFrame {
   Eigen::Vector2d fix = Eigen::Vector2d::Zero();
   double fix_sigma_m = 0.0;
   std::vector<swarm_msg_PeerSighting> sightings;
+  bool velocity = false;  // velocity odometry instead of encoders
+  estimation::VelocityOdometry velocity_odometry;
+  bool has_imu = true;
+  std::vector<swarm_msg_LandmarkSighting> landmarks;
 };
 
 RobotFrame FromFrameMsg(const swarm_msg_SensorFrame& f) {
-  return {f.step, f.stamp_s, f.encoder_left_rad, f.encoder_right_rad, f.imu_yaw_rad,
-          f.has_peer_fix, Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m), f.peer_fix_sigma_m,
-          std::vector<swarm_msg_PeerSighting>(f.sightings._buffer,
-                                              f.sightings._buffer + f.sightings._length)};
+  RobotFrame frame;
+  frame.step = f.step;
+  frame.stamp_s = f.stamp_s;
+  frame.left_rad = f.encoder_left_rad;
+  frame.right_rad = f.encoder_right_rad;
+  frame.imu_yaw_rad = f.imu_yaw_rad;
+  frame.has_fix = f.has_peer_fix;
+  frame.fix = Eigen::Vector2d(f.peer_fix_x_m, f.peer_fix_y_m);
+  frame.fix_sigma_m = f.peer_fix_sigma_m;
+  frame.sightings.assign(f.sightings._buffer, f.sightings._buffer + f.sightings._length);
+  frame.velocity = f.odometry_kind == swarm_msg_ODOMETRY_VELOCITY;
+  frame.velocity_odometry = {f.velocity_m_s, f.turn_rate_rad_s, f.velocity_interval_s};
+  frame.has_imu = !f.no_imu;
+  frame.landmarks.assign(f.landmark_sightings._buffer,
+                         f.landmark_sightings._buffer + f.landmark_sightings._length);
+  return frame;
 }
 
 // The DDS side: every robot's frames in, every robot's estimate and lifecycle out.
@@ -91,11 +107,13 @@ class CentralizedFilter {
 
  private:
   void Predict(int i, const RobotFrame& frame);
+  void PredictFromEncoders(int i, const RobotFrame& frame);
   void Observe(int i, const RobotFrame& frame,
-               std::vector<estimation::JointObservation>* observations) const;
+               std::vector<estimation::JointObservation>* observations);
 
   std::vector<int> ids_;
   std::map<int, int> index_of_;
+  std::map<int, int> landmark_index_;  // landmark id -> its (never predicted) joint state
   PipelineOptions options_;
   estimation::MotionNoiseOptions motion_noise_;
   Eigen::Matrix2d sensor_covariance_;
@@ -117,6 +135,18 @@ CentralizedFilter::CentralizedFilter(const config::Scenario& scenario)
     starts.push_back(config::ToPose2(robot.start()));
     covariances.push_back(StartCovarianceFromScenario(scenario, robot));
   }
+  // The surveyed landmarks join the joint state as robots that never move, with the survey's
+  // covariance (the heading is unobserved and irrelevant: 1 rad): their sightings are then
+  // range-bearing observations between two states, and the survey's error, shared by every
+  // robot that sees the landmark, is carried with its true cross-correlations.
+  for (const auto& [id, landmark] : options_.landmarks) {
+    landmark_index_[id] = static_cast<int>(starts.size());
+    starts.push_back(Pose2(landmark.position_m.x(), landmark.position_m.y(), 0.0));
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+    // A floor keeps an exactly surveyed landmark's block positive definite.
+    covariance.topLeftCorner<2, 2>() = landmark.covariance + Eigen::Matrix2d::Identity() * 1e-12;
+    covariances.push_back(covariance);
+  }
   // The bias is carried by wheel-scale states (estimated when the agents' model estimates
   // theirs, else considered), so the white stand-in for it is dropped from Q: keeping both
   // would count the terrain's scale twice. Without states the stand-in is the estimator's,
@@ -135,6 +165,20 @@ CentralizedFilter::CentralizedFilter(const config::Scenario& scenario)
 }
 
 void CentralizedFilter::Predict(int i, const RobotFrame& frame) {
+  if (!frame.velocity) {
+    PredictFromEncoders(i, frame);
+    return;
+  }
+  const estimation::VelocityOdometry& u = frame.velocity_odometry;
+  if (!std::isfinite(u.v_mps) || !std::isfinite(u.w_radps) || !std::isfinite(u.dt_s) ||
+      u.dt_s < 0.0) {
+    ++rejected_;  // hold robot i where it was rather than poison the joint state
+  } else if (u.dt_s > 0.0) {
+    ekf_->Predict(i, u, options_.velocity_noise);
+  }
+}
+
+void CentralizedFilter::PredictFromEncoders(int i, const RobotFrame& frame) {
   const auto k = static_cast<size_t>(i);
   if (!std::isfinite(frame.left_rad) || !std::isfinite(frame.right_rad)) {
     ++rejected_;  // hold robot i where it was rather than poison the joint state
@@ -154,11 +198,23 @@ void CentralizedFilter::Predict(int i, const RobotFrame& frame) {
 }
 
 void CentralizedFilter::Observe(int i, const RobotFrame& frame,
-                                std::vector<estimation::JointObservation>* observations) const {
+                                std::vector<estimation::JointObservation>* observations) {
   using Kind = estimation::JointObservation::Kind;
-  observations->push_back(
-      {Kind::kHeading, i, -1, Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
-       Eigen::MatrixXd::Constant(1, 1, options_.imu_sigma_rad * options_.imu_sigma_rad)});
+  if (frame.has_imu) {
+    observations->push_back(
+        {Kind::kHeading, i, -1, Eigen::VectorXd::Constant(1, frame.imu_yaw_rad),
+         Eigen::MatrixXd::Constant(1, 1, options_.imu_sigma_rad * options_.imu_sigma_rad)});
+  }
+  for (const swarm_msg_LandmarkSighting& sighting : frame.landmarks) {
+    const auto landmark = landmark_index_.find(sighting.landmark_id);
+    if (landmark == landmark_index_.end()) {
+      ++rejected_;  // not on the map
+      continue;
+    }
+    observations->push_back({Kind::kRangeBearing, i, landmark->second,
+                             Eigen::Vector2d(sighting.range_m, sighting.bearing_rad),
+                             options_.landmark_sensor_covariance});
+  }
   if (frame.has_fix) {
     observations->push_back({Kind::kPositionFix, i, -1, frame.fix,
                              Eigen::Matrix2d::Identity() * frame.fix_sigma_m * frame.fix_sigma_m});

@@ -4,7 +4,9 @@ namespace swarm {
 
 std::optional<Mode> ParseMode(std::string_view name) {
   if (name == "odometry") return Mode::kOdometry;
-  if (name == "imu") return Mode::kImu;
+  // The robot's own absolute sensors only: the IMU where the robot has one (simulation), the
+  // surveyed landmarks where it has those (a replayed dataset); both where both.
+  if (name == "imu" || name == "landmarks") return Mode::kImu;
   if (name == "greedy" || name == "greedy-naive") return Mode::kGreedyNaive;
   if (name == "greedy-ci") return Mode::kGreedyCi;
   if (name == "centralized") return Mode::kCentralized;
@@ -23,7 +25,7 @@ const char* ModeName(Mode mode) {
 }
 
 const char* KnownModeNames() {
-  return "odometry, imu, greedy, greedy-naive, greedy-ci, centralized";
+  return "odometry, imu, landmarks, greedy, greedy-naive, greedy-ci, centralized";
 }
 
 }  // namespace swarm
