@@ -11,3 +11,10 @@ target_compile_definitions(agent_step_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_
 # Cost of the greedy correction for k = 0, 1, 5, 20 peers (bench/results.sh correction).
 add_executable(fused_correction_bench fused_correction_bench.cpp)
 target_link_libraries(fused_correction_bench PRIVATE swarm_estimation benchmark::benchmark swarm_warnings)
+
+# One world step at N = 6, 24, 100 robots and 1 or 2 threads (the world's spatial index and
+# thread pool): the WorldSim alone, swarm scenario sensors.
+add_executable(world_step_bench world_step_bench.cpp ${PROJECT_SOURCE_DIR}/world/scenario_options.cpp)
+target_link_libraries(world_step_bench PRIVATE swarm_world_core swarm_config benchmark::benchmark
+                      swarm_warnings)
+target_compile_definitions(world_step_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

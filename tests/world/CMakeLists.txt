@@ -14,3 +14,5 @@ swarm_add_test(world_core_autopilot_test SOURCES core/autopilot_test.cpp LIBS sw
 swarm_add_test(world_core_world_sim_test SOURCES core/world_sim_test.cpp LIBS swarm_world_core)
 target_compile_definitions(world_core_world_sim_test PRIVATE
   SWARM_PAPER_ARENA_CSV="${SWARM_WORLD_TEST_ARENA}")
+swarm_add_test(world_core_grid_index_test SOURCES core/grid_index_test.cpp LIBS swarm_world_core)
+swarm_add_test(world_core_thread_pool_test SOURCES core/thread_pool_test.cpp LIBS swarm_world_core)

@@ -3,9 +3,12 @@
 add_library(swarm_world_core STATIC
   arena.cpp
   autopilot.cpp
+  grid_index.cpp
   random_streams.cpp
   ray_cast.cpp
   sensors.cpp
+  thread_pool.cpp
   world_sim.cpp)
 target_include_directories(swarm_world_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_world_core PUBLIC Eigen3::Eigen swarm_geometry PRIVATE swarm_warnings)
+target_link_libraries(swarm_world_core PUBLIC Eigen3::Eigen swarm_geometry Threads::Threads
+                      PRIVATE swarm_warnings)

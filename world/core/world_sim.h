@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "common/geometry/diff_drive.h"
 #include "world/core/arena.h"
 #include "world/core/autopilot.h"
+#include "world/core/grid_index.h"
 #include "world/core/ray_cast.h"
 #include "world/core/sensors.h"
 
@@ -32,6 +34,13 @@ struct WorldOptions {
   PeerSensorOptions peer_sensor;
   AutopilotOptions autopilot;
   uint64_t seed = 1;  // the one experiment seed; the caller logs it
+  // Threads that sense the robots in a step (>= 1; 1: the caller's thread only). Frames and
+  // truth are bit-identical for every value: each robot draws only from its own streams.
+  int threads = 1;
+  // true: each robot's LiDAR, peer sensor and collision checks consider only the walls and
+  // robots a uniform grid puts near it. false: every wall and every robot, the reference the
+  // grid must equal bit for bit (tests and benchmarks compare the two).
+  bool spatial_index = true;
 };
 
 // What one robot senses at one step. World frame for the IMU and the peer fix; the LiDAR layout
@@ -57,12 +66,18 @@ struct SensorFrame {
 std::string ValidateWorldOptions(const WorldOptions& options, const Arena& arena,
                                  const std::vector<RobotSpec>& robots);
 
-// Ground truth and sensors of a robot swarm in a static arena, stepped at a fixed rate. Single
-// threaded and deterministic: the same arena, robots and options give bit-identical frames.
+class ThreadPool;
+
+// Ground truth and sensors of a robot swarm in a static arena, stepped at a fixed rate.
+// Deterministic: the same arena, robots and options give bit-identical frames, whatever
+// options.threads and options.spatial_index say.
 class WorldSim {
  public:
   // Throws std::invalid_argument with ValidateWorldOptions' message when that is not empty.
+  // Throws std::invalid_argument too when options.threads is outside [1, 64].
   WorldSim(Arena arena, std::vector<RobotSpec> robots, WorldOptions options);
+  ~WorldSim();
+  WorldSim(WorldSim&&) noexcept;
 
   // The step-0 frames: sensors at the start poses, zero encoders. One per robot, in spec order.
   const std::vector<SensorFrame>& initial_frames() const { return initial_frames_; }
@@ -96,10 +111,30 @@ class WorldSim {
     std::vector<float> last_scan;
     int64_t blocked_steps = 0;
   };
+  // A robot's intended move in a step: computed from its own state only, so for all robots at
+  // once; whether it happens depends on the others and is decided in spec order.
+  struct Motion {
+    double left_rotation_rad = 0.0;
+    double right_rotation_rad = 0.0;
+    WheelSlip slip;
+    Pose2 candidate = Pose2::Zero();
+  };
+  // One per pool worker: what a robot's sensing needs besides its own state.
+  struct SenseScratch {
+    std::vector<int> near;             // indices from a grid query
+    std::vector<int> near_robots;      // robots that may be within peer sensing range
+    std::vector<Segment> segments;     // walls within sensing range
+    std::vector<Disc> discs;           // other robots within LiDAR range
+  };
 
-  bool Collides(size_t index, const Pose2& candidate) const;
-  SensorFrame Sense(size_t index, bool peer_fix_due);
-  std::vector<PeerSighting> SensePeers(size_t index, std::mt19937_64& rng) const;
+  bool Collides(size_t index, const Pose2& candidate);
+  SensorFrame Sense(size_t index, bool peer_fix_due, SenseScratch& scratch);
+  std::vector<PeerSighting> SensePeers(size_t index, std::mt19937_64& rng,
+                                       const SenseScratch& scratch) const;
+  std::vector<SensorFrame> SenseAll(bool peer_fix_due);
+  // Indices of the walls (segments_) that may lie within `radius_m` of `center`, ascending.
+  void NearSegments(const Eigen::Vector2d& center, double radius_m, std::vector<int>* out) const;
+  void IndexRobots(bool with_candidates);
 
   const Arena arena_;
   const std::vector<Segment> segments_;
@@ -107,7 +142,13 @@ class WorldSim {
   const WorldOptions options_;
   std::vector<Pose2> true_poses_;
   std::vector<RobotState> robot_state_;
-  std::vector<Disc> disc_scratch_;
+  std::vector<Motion> motions_;
+  GridIndex segment_grid_;  // static: each wall's bounding box
+  GridIndex robot_grid_;    // robot centres; rebuilt whenever they move
+  std::vector<GridIndex::Item> robot_items_;
+  std::vector<int> collision_near_;
+  std::vector<SenseScratch> scratch_;  // one per pool worker
+  std::unique_ptr<ThreadPool> pool_;
   std::vector<SensorFrame> initial_frames_;
   int64_t step_ = 0;
 };

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -303,6 +305,120 @@ TEST(ValidateWorldOptions, NamesTheBadField) {
   EXPECT_EQ(ValidateWorldOptions(WorldOptions{}, arena, {}).rfind("robots", 0), 0u);
 
   EXPECT_THROW(WorldSim(arena, in_wall, WorldOptions{}), std::invalid_argument);
+}
+
+bool SameSightings(const SensorFrame& a, const SensorFrame& b) {
+  if (a.sightings.size() != b.sightings.size()) return false;
+  for (size_t i = 0; i < a.sightings.size(); ++i) {
+    const PeerSighting& x = a.sightings[i];
+    const PeerSighting& y = b.sightings[i];
+    if (x.target_id != y.target_id || x.range_m != y.range_m || x.bearing_rad != y.bearing_rad) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// A crowded random layout: walls and boxes anywhere, 40 robots at free random poses, peer
+// sensing with a partial field of view and missed detections, so that the spatial index and
+// the thread pool have every case to get wrong (robots just inside and outside the LiDAR and
+// peer ranges, walls hiding peers, collisions between robots).
+struct RandomWorld {
+  Arena arena;
+  std::vector<RobotSpec> robots;
+  WorldOptions options;
+};
+
+RandomWorld MakeRandomWorld(uint64_t layout_seed) {
+  RandomWorld world;
+  world.arena.half_extent_m = 8.0;
+  std::mt19937_64 rng(layout_seed);
+  std::uniform_real_distribution<double> coordinate(-7.5, 7.5);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  std::uniform_real_distribution<double> length(0.5, 4.0);
+  for (int w = 0; w < 20; ++w) {
+    const Eigen::Vector2d a(coordinate(rng), coordinate(rng));
+    const double heading = angle(rng);
+    const Eigen::Vector2d b = a + length(rng) * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    world.arena.walls.push_back({a, b.cwiseMax(-8.0).cwiseMin(8.0)});
+  }
+  for (int k = 0; k < 10; ++k) world.arena.boxes.push_back({{coordinate(rng), coordinate(rng)}, 0.4});
+  const std::vector<Segment> segments = world.arena.AllSegments();
+  const double radius = world.options.robot_radius_m;
+  while (world.robots.size() < 40) {
+    const Pose2 pose(coordinate(rng), coordinate(rng), angle(rng));
+    bool free = true;
+    for (const Segment& s : segments) free = free && DistanceToSegment(pose.head<2>(), s) > radius + 0.05;
+    for (const RobotSpec& r : world.robots) {
+      free = free && (r.start.head<2>() - pose.head<2>()).norm() > 2.0 * radius + 0.05;
+    }
+    if (free) world.robots.push_back({static_cast<int>(world.robots.size()) + 10, pose});
+  }
+  world.robots[3].stationary = true;
+  world.options.seed = 77;
+  world.options.peer_sensor.enabled = true;
+  world.options.peer_sensor.fov_rad = 1.5 * kPi;
+  world.options.peer_sensor.detection_probability = 0.8;
+  world.options.peer_fix.period_s = 1.0;
+  return world;
+}
+
+// Steps both worlds `steps` times and expects bit-identical frames (sightings included) and
+// truth; returns the sightings and blocked steps seen, so the caller can check the run
+// exercised peer sensing and collisions at all.
+std::pair<size_t, int64_t> ExpectSameRuns(WorldSim& a, WorldSim& b, int steps) {
+  size_t sightings = 0;
+  for (int k = 0; k <= steps; ++k) {
+    const std::vector<SensorFrame> fa = k == 0 ? a.initial_frames() : a.Step();
+    const std::vector<SensorFrame> fb = k == 0 ? b.initial_frames() : b.Step();
+    EXPECT_EQ(fa.size(), fb.size());
+    for (size_t i = 0; i < std::min(fa.size(), fb.size()); ++i) {
+      EXPECT_TRUE(SameFrame(fa[i], fb[i]) && SameSightings(fa[i], fb[i]))
+          << "step " << k << " robot " << i;
+      sightings += fa[i].sightings.size();
+    }
+    EXPECT_EQ(a.true_poses(), b.true_poses()) << "step " << k;
+    if (::testing::Test::HasFailure()) break;
+  }
+  int64_t blocked = 0;
+  for (size_t i = 0; i < a.robots().size(); ++i) {
+    EXPECT_EQ(a.blocked_steps(i), b.blocked_steps(i)) << "robot " << i;
+    blocked += a.blocked_steps(i);
+  }
+  return {sightings, blocked};
+}
+
+TEST(WorldSim, SpatialIndexGivesTheAllPairsResult) {
+  int64_t blocked_total = 0;
+  for (const uint64_t layout : {3u, 1u}) {
+    RandomWorld world = MakeRandomWorld(layout);
+    WorldOptions all_pairs = world.options;
+    all_pairs.spatial_index = false;
+    WorldSim indexed(world.arena, world.robots, world.options);
+    WorldSim reference(world.arena, world.robots, all_pairs);
+    const auto [sightings, blocked] = ExpectSameRuns(indexed, reference, 150);
+    EXPECT_GT(sightings, 100u) << "layout " << layout;
+    blocked_total += blocked;
+  }
+  EXPECT_GT(blocked_total, 0);  // the collision checks were exercised
+}
+
+TEST(WorldSim, OneAndTwoThreadsGiveBitIdenticalFramesAndTruth) {
+  RandomWorld world = MakeRandomWorld(3);
+  WorldOptions two_threads = world.options;
+  two_threads.threads = 2;
+  WorldSim one(world.arena, world.robots, world.options);
+  WorldSim two(world.arena, world.robots, two_threads);
+  const auto [sightings, blocked] = ExpectSameRuns(one, two, 150);
+  EXPECT_GT(sightings, 100u);
+  EXPECT_GT(blocked, 0);
+}
+
+TEST(WorldSim, RejectsAThreadCountOutsideItsRange) {
+  WorldOptions options;
+  options.threads = 0;
+  EXPECT_THROW(WorldSim(EmptyArena(), {{0, Pose2(0.0, 0.0, 0.0)}}, options),
+               std::invalid_argument);
 }
 
 // The paper's 600 s trial with three robots: nobody ever ends inside a wall, a box, the boundary
