@@ -18,9 +18,14 @@ int main(int argc, char** argv) {
   flags.Add("--dds-config", &options.dds_config, "Cyclone DDS config file (empty: loopback)");
   flags.Add("--monitors", &options.expected_monitors, "monitors to wait for before step 0");
   flags.Add("--no-progress", &quiet, "do not print PROGRESS lines");
+  flags.Add("--threads", &options.threads, "threads stepping the simulation, 1 to 64 (same output)");
   if (const auto exit_code = flags.ParseOrExitCode(argc, argv)) return *exit_code;
   if (options.scenario_path.empty()) {
     std::fprintf(stderr, "world: --scenario is required\n");
+    return swarm::kExitBadInput;
+  }
+  if (options.threads < 1 || options.threads > 64) {
+    std::fprintf(stderr, "world: --threads %d is outside 1..64 (give 1 or 2 here)\n", options.threads);
     return swarm::kExitBadInput;
   }
   options.progress = !quiet;

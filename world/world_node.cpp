@@ -205,7 +205,8 @@ int RunWorldNode(const WorldNodeOptions& options) {
     spdlog::error("{}", arena.error);
     return kExitBadInput;
   }
-  const WorldOptions world_options = WorldOptionsFromScenario(scenario);
+  WorldOptions world_options = WorldOptionsFromScenario(scenario);
+  world_options.threads = options.threads;
   const std::vector<RobotSpec> robots = RobotSpecsFromScenario(scenario);
   if (const std::string error = ValidateWorldOptions(world_options, *arena.arena, robots);
       !error.empty()) {
