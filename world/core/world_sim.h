@@ -34,8 +34,9 @@ struct WorldOptions {
   PeerSensorOptions peer_sensor;
   AutopilotOptions autopilot;
   uint64_t seed = 1;  // the one experiment seed; the caller logs it
-  // Threads that sense the robots in a step (>= 1; 1: the caller's thread only). Frames and
-  // truth are bit-identical for every value: each robot draws only from its own streams.
+  // Threads that compute the robots' commands and sensors in a step (1 to 64; 1: the caller's
+  // thread only; collisions are always resolved on the caller's thread, in spec order). Frames
+  // and truth are bit-identical for every value: each robot draws only from its own streams.
   int threads = 1;
   // true: each robot's LiDAR, peer sensor and collision checks consider only the walls and
   // robots a uniform grid puts near it. false: every wall and every robot, the reference the
