@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The agent's budget on a robot (issue 5), measured on this host:
+# The agent's budget on a robot, measured on this host:
 #   1. per-step CPU of the pipeline (EKF + mapper, one URG-04LX scan): time per step, and the
 #      instruction count under callgrind (stable across machines), from bench/agent_step_bench;
 #   2. the agent process's peak RSS on a full paper trial (15 m map, lockstep), /usr/bin/time -v;

@@ -112,6 +112,32 @@ std::string ApplyRobotCount(const ScenarioOverrides& overrides, const world::Are
   return "";
 }
 
+// Points a replay at --dataset, applies --robots (a replay keeps only the first N of the
+// dataset's robots; a simulation adds free start poses) and fills a replay's robots, landmarks
+// and duration from its dataset. Returns "" or the error.
+std::string ApplyReplayAndRobots(const ScenarioOverrides& overrides, const world::Arena& arena,
+                                 const std::string& scenario_directory, config::Scenario& s) {
+  if (overrides.dataset) {
+    if (!s.has_replay()) {
+      return "--dataset: scenario '" + s.name() + "' replays no dataset (it has no replay block)";
+    }
+    s.mutable_replay()->set_dataset_path(
+        fs::absolute(*overrides.dataset).lexically_normal().string());
+  }
+  if (s.has_replay() && overrides.robots && *overrides.robots > s.robot_size()) {
+    return "--robots " + std::to_string(*overrides.robots) + ": a replay has only the dataset's " +
+           std::to_string(s.robot_size()) + " robots";
+  }
+  if (std::string error = ApplyRobotCount(overrides, arena, s); !error.empty()) return error;
+  if (!s.has_replay()) return "";
+  replay::ReplayTimeline timeline;
+  if (std::string error = replay::LoadReplay(s, scenario_directory, &timeline); !error.empty()) {
+    return error;
+  }
+  replay::FillScenarioFromReplay(timeline, replay::DatasetPath(s, scenario_directory), &s);
+  return "";
+}
+
 }  // namespace
 
 std::string ShippedScenarioDirectory() {
@@ -182,30 +208,10 @@ ResolvedScenario ResolveScenario(const std::string& name_or_path, const Scenario
     result.error = error;
     return result;
   }
-  if (overrides.dataset) {
-    if (!s.has_replay()) {
-      result.error = "--dataset: scenario '" + s.name() + "' replays no dataset (it has no replay block)";
-      return result;
-    }
-    s.mutable_replay()->set_dataset_path(fs::absolute(*overrides.dataset).lexically_normal().string());
-  }
-  if (s.has_replay() && overrides.robots && *overrides.robots > s.robot_size()) {
-    result.error = "--robots " + std::to_string(*overrides.robots) + ": a replay has only the dataset's " +
-                   std::to_string(s.robot_size()) + " robots";
-    return result;
-  }
-  if (std::string error = ApplyRobotCount(overrides, *arena.arena, s); !error.empty()) {
+  if (std::string error = ApplyReplayAndRobots(overrides, *arena.arena, loaded.directory, s);
+      !error.empty()) {
     result.error = error;
     return result;
-  }
-  if (s.has_replay()) {
-    replay::ReplayTimeline timeline;
-    if (const std::string error = replay::LoadReplay(s, loaded.directory, &timeline);
-        !error.empty()) {
-      result.error = error;
-      return result;
-    }
-    replay::FillScenarioFromReplay(timeline, replay::DatasetPath(s, loaded.directory), &s);
   }
   result.scenario = std::move(s);
   return result;

@@ -100,14 +100,12 @@ double TrialTimeLimit_s(const config::Scenario& scenario) {
          (realtime ? 0.0 : scenario.duration_s() * 0.5);
 }
 
-}  // namespace
-
-TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& options) {
-  TrialResult result;
-  const auto start = Clock::now();
-  ProcessGroup group;
+// The processes of one mode's trial, in start order: monitor, the agents (or the centralized
+// reference in their place), then `world_name`, the world or a replayed dataset (replay/), which
+// to the others is the world.
+std::vector<ChildSpec> TrialChildren(const config::Scenario& scenario, const TrialOptions& options,
+                                     const std::string& world_name) {
   const std::vector<std::string> common = CommonArgs(options);
-
   std::vector<ChildSpec> specs;
   ChildSpec monitor{"monitor", options.bin_dir + "/monitor", common,
                     options.mode_dir + "/logs/monitor.log"};
@@ -128,13 +126,21 @@ TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& optio
     agent.args.insert(agent.args.end(), {"--id", std::to_string(robot.id()), "--mode", ModeName(options.mode)});
     specs.push_back(agent);
   }
-  // A replayed dataset stands in for the simulated world (replay/); to the others it is the
-  // world.
-  const std::string world_name = scenario.has_replay() ? "replay" : "world";
   ChildSpec world{world_name, options.bin_dir + "/" + world_name, common,
                   options.mode_dir + "/logs/" + world_name + ".log", true};
   specs.push_back(world);
-  for (const ChildSpec& spec : specs) {
+  return specs;
+}
+
+}  // namespace
+
+TrialResult RunTrial(const config::Scenario& scenario, const TrialOptions& options) {
+  TrialResult result;
+  const auto start = Clock::now();
+  ProcessGroup group;
+
+  const std::string world_name = scenario.has_replay() ? "replay" : "world";
+  for (const ChildSpec& spec : TrialChildren(scenario, options, world_name)) {
     if (const std::string error = group.Spawn(spec); !error.empty()) {
       result.exit_code = kExitRuntimeError;
       result.error = error;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs what the aarch64 cross build and its emulated test need (issue 5): Debian's cross
+# Installs what the aarch64 cross build and its emulated test need: Debian's cross
 # compiler, qemu user-mode emulation and the agent's dependencies as multiarch :arm64 packages.
 # Separate from install-deps.sh on purpose: the native build never needs any of this.
 # Note: installing the :arm64 dev packages may upgrade some amd64 libraries to the same version

@@ -1,4 +1,4 @@
-# Offline tools on the pure libraries (no DDS): figures for the README and the scenarios.
+# Offline tools on the pure libraries (no DDS): figures for the documents and the scenarios.
 
 # Fits MR.CLAM's noise models from its own truth and scores the filters on it.
 add_executable(mrclam_fit mrclam_fit/mrclam_fit.cpp mrclam_fit/noise_fit.cpp

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A swarm trial on a small test network of Linux network namespaces, with link faults made by
-# the kernel (issue 4, "Harsh comms"). Needs root, `ip netns` and nftables.
+# the kernel (docs/comms-faults.md). Needs root, `ip netns` and nftables.
 #
 #   deploy/netns/run-netns-trial.sh [--loss-percent P] [--loss-scope peers|all]
 #       [--latency-ms MS] [--jitter-ms MS] [--kernel-delay-ms MS] [--rate-kbit R]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The cross test (issue 5): runs the aarch64 agent under qemu-aarch64 user-mode emulation
+# The cross test: runs the aarch64 agent under qemu-aarch64 user-mode emulation
 # against the native x86 world and monitor over loopback DDS, and compares the trial with a
 # native run of the same scenario and seed.
 #

@@ -73,61 +73,146 @@ std::optional<Pose2> InterpolateTruth(const std::vector<datasets::TruthSample>& 
                WrapAngle(before->theta_rad + a * turn));
 }
 
+namespace {
+
+bool ValidOptions(const ReplayOptions& options) {
+  return options.step_s > 0.0 && options.start_offset_s >= 0.0 && options.duration_s > 0.0 &&
+         options.max_truth_gap_s > 0.0 && options.min_range_m >= 0.0 &&
+         options.max_range_m > options.min_range_m && std::isfinite(options.odometry_delay_s) &&
+         std::isfinite(options.camera_latency_s);
+}
+
+// The logs of `robot_ids` (empty: every robot of the dataset), or the error.
+std::string SelectLogs(const datasets::MrclamDataset& dataset, const std::vector<int>& robot_ids,
+                       std::vector<const datasets::RobotLog*>* logs) {
+  if (robot_ids.empty()) {
+    for (const datasets::RobotLog& log : dataset.robots) logs->push_back(&log);
+  }
+  for (const int id : robot_ids) {
+    const datasets::RobotLog* log = dataset.robot(id);
+    if (log == nullptr) {
+      return dataset.folder + ": no robot " + std::to_string(id) +
+             " in this dataset (its robots are the subjects of Barcodes.dat that are not "
+             "landmarks)";
+    }
+    logs->push_back(log);
+  }
+  if (logs->empty()) return dataset.folder + ": the dataset has no robot";
+  for (const datasets::RobotLog* log : *logs) {
+    if (log->odometry.empty()) {
+      return dataset.folder + ": Robot" + std::to_string(log->subject) +
+             "_Odometry.dat has no samples";
+    }
+  }
+  return "";
+}
+
+// Step 0 is the first odometry sample of any replayed robot (plus the offset); the last step
+// is the last one every robot still has odometry for. Returns "" or the error.
+std::string PlaceSteps(const datasets::MrclamDataset& dataset,
+                       const std::vector<const datasets::RobotLog*>& logs,
+                       const ReplayOptions& options, ReplayTimeline* timeline) {
+  double first = std::numeric_limits<double>::infinity();
+  double last = std::numeric_limits<double>::infinity();
+  for (const datasets::RobotLog* log : logs) {
+    first = std::min(first, log->odometry.front().t_s);
+    last = std::min(last, log->odometry.back().t_s);
+  }
+  timeline->step_s = options.step_s;
+  timeline->start_time_s = first + options.start_offset_s;
+  const double span_s = std::min(last - timeline->start_time_s, options.duration_s);
+  if (!(span_s > options.step_s)) {
+    return dataset.folder + ": nothing to replay: the robots' odometry overlaps for " +
+           std::to_string(last - first) + " s, start_offset_s is " +
+           std::to_string(options.start_offset_s);
+  }
+  timeline->last_step = static_cast<int64_t>(std::floor(span_s / options.step_s + 1e-9));
+  return "";
+}
+
+// Each step's truth and mean commanded velocities over the step before it.
+void FillMotion(const datasets::RobotLog& log, const ReplayOptions& options,
+                const ReplayTimeline& timeline, ReplayRobot* robot) {
+  const double t0 = timeline.start_time_s;
+  robot->frames.resize(static_cast<size_t>(timeline.last_step + 1));
+  const StepIntegral distance(log.odometry, false, options.odometry_delay_s);
+  const StepIntegral turn(log.odometry, true, options.odometry_delay_s);
+  for (int64_t k = 0; k <= timeline.last_step; ++k) {
+    ReplayFrame& frame = robot->frames[static_cast<size_t>(k)];
+    frame.step = k;
+    frame.stamp_s = static_cast<double>(k) * options.step_s;
+    frame.truth = InterpolateTruth(log.truth, t0 + frame.stamp_s, options.max_truth_gap_s);
+    if (frame.truth) ++robot->truth_steps;
+    if (k == 0) continue;
+    frame.interval_s = options.step_s;
+    const double a = t0 + static_cast<double>(k - 1) * options.step_s;
+    const double b = t0 + frame.stamp_s;
+    frame.velocity_m_s = (distance.At(b) - distance.At(a)) / options.step_s;
+    frame.turn_rate_rad_s = (turn.At(b) - turn.At(a)) / options.step_s;
+  }
+}
+
+// Every camera reading into the step nearest its (latency-corrected) stamp, range-bias
+// corrected; what is left out is counted by reason.
+void FillSightings(const datasets::RobotLog& log, const ReplayOptions& options,
+                   const std::set<int>& replayed, ReplayTimeline& timeline, ReplayRobot* robot) {
+  for (const datasets::MeasurementSample& m : log.measurements) {
+    const double k_real = (m.t_s - options.camera_latency_s - timeline.start_time_s) / options.step_s;
+    const auto k = static_cast<int64_t>(std::llround(k_real));
+    if (k < 0 || k > timeline.last_step) {
+      ++robot->sightings.outside_window;
+      continue;
+    }
+    if (m.subject == log.subject) {
+      ++robot->sightings.own_barcode;
+      continue;
+    }
+    const bool is_landmark = timeline.landmarks.count(m.subject) > 0;
+    if (!is_landmark && !replayed.count(m.subject)) {
+      ++robot->sightings.not_replayed;
+      continue;
+    }
+    const double b = WrapAngle(m.bearing_rad);
+    const double range_m = m.range_m - (options.range_bias_m[0] + options.range_bias_m[1] * b +
+                                        options.range_bias_m[2] * b * b) -
+                           (is_landmark ? 0.0 : options.robot_range_bias_m);
+    if (!(range_m >= options.min_range_m && range_m <= options.max_range_m)) {
+      ++robot->sightings.out_of_range;
+      continue;
+    }
+    ReplayFrame& frame = robot->frames[static_cast<size_t>(k)];
+    const ReplaySighting sighting{m.subject, range_m, b};
+    if (!AddSighting(is_landmark ? frame.landmarks : frame.robots, sighting)) {
+      ++robot->sightings.duplicate;
+    } else if (is_landmark) {
+      ++robot->sightings.used_landmark;
+    } else {
+      ++robot->sightings.used_robot;
+    }
+  }
+}
+
+}  // namespace
+
 ReplayBuildResult BuildReplayTimeline(const datasets::MrclamDataset& dataset,
                                       const ReplayOptions& options,
                                       const std::vector<int>& robot_ids) {
   ReplayBuildResult result;
-  if (!(options.step_s > 0.0) || !(options.start_offset_s >= 0.0) || !(options.duration_s > 0.0) ||
-      !(options.max_truth_gap_s > 0.0) || !(options.min_range_m >= 0.0) ||
-      !(options.max_range_m > options.min_range_m) || !std::isfinite(options.odometry_delay_s) ||
-      !std::isfinite(options.camera_latency_s)) {
+  if (!ValidOptions(options)) {
     result.error = "replay options: step_s, duration_s, max_truth_gap_s > 0, start_offset_s >= 0, "
                    "0 <= min_range_m < max_range_m, delays finite";
     return result;
   }
   std::vector<const datasets::RobotLog*> logs;
-  if (robot_ids.empty()) {
-    for (const datasets::RobotLog& log : dataset.robots) logs.push_back(&log);
-  } else {
-    for (const int id : robot_ids) {
-      const datasets::RobotLog* log = dataset.robot(id);
-      if (log == nullptr) {
-        result.error = dataset.folder + ": no robot " + std::to_string(id) +
-                       " in this dataset (its robots are the subjects of Barcodes.dat that are "
-                       "not landmarks)";
-        return result;
-      }
-      logs.push_back(log);
-    }
-  }
-  if (logs.empty()) {
-    result.error = dataset.folder + ": the dataset has no robot";
-    return result;
-  }
-  // Step 0 is the first odometry sample of any replayed robot (plus the offset); the last
-  // step is the last one every robot still has odometry for.
-  double first = std::numeric_limits<double>::infinity();
-  double last = std::numeric_limits<double>::infinity();
-  for (const datasets::RobotLog* log : logs) {
-    if (log->odometry.empty()) {
-      result.error = dataset.folder + ": Robot" + std::to_string(log->subject) +
-                     "_Odometry.dat has no samples";
-      return result;
-    }
-    first = std::min(first, log->odometry.front().t_s);
-    last = std::min(last, log->odometry.back().t_s);
-  }
   ReplayTimeline timeline;
-  timeline.step_s = options.step_s;
-  timeline.start_time_s = first + options.start_offset_s;
-  const double span_s = std::min(last - timeline.start_time_s, options.duration_s);
-  if (!(span_s > options.step_s)) {
-    result.error = dataset.folder + ": nothing to replay: the robots' odometry overlaps for " +
-                   std::to_string(last - first) + " s, start_offset_s is " +
-                   std::to_string(options.start_offset_s);
+  if (std::string error = SelectLogs(dataset, robot_ids, &logs); !error.empty()) {
+    result.error = error;
     return result;
   }
-  timeline.last_step = static_cast<int64_t>(std::floor(span_s / options.step_s + 1e-9));
+  if (std::string error = PlaceSteps(dataset, logs, options, &timeline); !error.empty()) {
+    result.error = error;
+    return result;
+  }
   for (const datasets::LandmarkSurvey& landmark : dataset.landmarks) {
     timeline.landmarks[landmark.subject] = landmark;
   }
@@ -149,56 +234,8 @@ ReplayBuildResult BuildReplayTimeline(const datasets::MrclamDataset& dataset,
     robot.first_odometry_s = log->odometry.front().t_s + options.odometry_delay_s - t0;
     robot.truth_end_s = log->truth.empty() ? 0.0 : log->truth.back().t_s - t0;
     robot.sightings.unknown_barcode = log->unknown_barcode_count();
-    robot.frames.resize(static_cast<size_t>(timeline.last_step + 1));
-    const StepIntegral distance(log->odometry, false, options.odometry_delay_s);
-    const StepIntegral turn(log->odometry, true, options.odometry_delay_s);
-    for (int64_t k = 0; k <= timeline.last_step; ++k) {
-      ReplayFrame& frame = robot.frames[static_cast<size_t>(k)];
-      frame.step = k;
-      frame.stamp_s = static_cast<double>(k) * options.step_s;
-      frame.truth = InterpolateTruth(log->truth, t0 + frame.stamp_s, options.max_truth_gap_s);
-      if (frame.truth) ++robot.truth_steps;
-      if (k == 0) continue;
-      frame.interval_s = options.step_s;
-      const double a = t0 + static_cast<double>(k - 1) * options.step_s;
-      const double b = t0 + frame.stamp_s;
-      frame.velocity_m_s = (distance.At(b) - distance.At(a)) / options.step_s;
-      frame.turn_rate_rad_s = (turn.At(b) - turn.At(a)) / options.step_s;
-    }
-    for (const datasets::MeasurementSample& m : log->measurements) {
-      const double k_real = (m.t_s - options.camera_latency_s - t0) / options.step_s;
-      const auto k = static_cast<int64_t>(std::llround(k_real));
-      if (k < 0 || k > timeline.last_step) {
-        ++robot.sightings.outside_window;
-        continue;
-      }
-      if (m.subject == log->subject) {
-        ++robot.sightings.own_barcode;
-        continue;
-      }
-      const bool is_landmark = timeline.landmarks.count(m.subject) > 0;
-      if (!is_landmark && !replayed.count(m.subject)) {
-        ++robot.sightings.not_replayed;
-        continue;
-      }
-      const double b = WrapAngle(m.bearing_rad);
-      const double range_m = m.range_m - (options.range_bias_m[0] + options.range_bias_m[1] * b +
-                                          options.range_bias_m[2] * b * b) -
-                             (is_landmark ? 0.0 : options.robot_range_bias_m);
-      if (!(range_m >= options.min_range_m && range_m <= options.max_range_m)) {
-        ++robot.sightings.out_of_range;
-        continue;
-      }
-      ReplayFrame& frame = robot.frames[static_cast<size_t>(k)];
-      const ReplaySighting sighting{m.subject, range_m, b};
-      if (!AddSighting(is_landmark ? frame.landmarks : frame.robots, sighting)) {
-        ++robot.sightings.duplicate;
-      } else if (is_landmark) {
-        ++robot.sightings.used_landmark;
-      } else {
-        ++robot.sightings.used_robot;
-      }
-    }
+    FillMotion(*log, options, timeline, &robot);
+    FillSightings(*log, options, replayed, timeline, &robot);
     timeline.robots.push_back(std::move(robot));
   }
   result.timeline = std::move(timeline);

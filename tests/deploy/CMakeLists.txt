@@ -1,4 +1,4 @@
-# Deployment tests (issue 5). Both are scripts in deploy/scripts/ that CI or a developer can also
+# Deployment tests. Both are scripts in deploy/scripts/ that CI or a developer can also
 # run by hand; both exit 77 (skipped, with the reason printed) when their tools are missing.
 
 # The aarch64 agent (built here from the aarch64 preset) under qemu-aarch64 against this

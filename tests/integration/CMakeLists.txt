@@ -26,7 +26,7 @@ target_compile_definitions(comms_trial_test PRIVATE SWARM_BIN_DIR="${CMAKE_BINAR
 add_dependencies(comms_trial_test swarm world agent monitor)
 set_tests_properties(comms_trial_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 
-# The trial on a namespaced test network with kernel-made loss (deploy/netns/, issue 4). Needs
+# The trial on a namespaced test network with kernel-made loss (deploy/netns/). Needs
 # root, iproute2 and nftables; skips (77, reason printed) without them. About 2 minutes here.
 # The script bounds each trial (150 s + its duration), so it ends and cleans up before CTest's
 # timeout could kill it. Serial: the lossy lockstep trial wants both cores.
@@ -45,7 +45,7 @@ target_compile_definitions(robot_mode_test PRIVATE
 add_dependencies(robot_mode_test agent)
 set_tests_properties(robot_mode_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 
-# The MR.CLAM replay (issue 15) on the committed 120 s excerpt of dataset 6, every mode.
+# The MR.CLAM replay on the committed 120 s excerpt of dataset 6, every mode.
 set(SWARM_EXCERPT_DIR "${PROJECT_SOURCE_DIR}/tests/data/mrclam6-excerpt")
 swarm_add_test(replay_trial_test SOURCES replay_trial_test.cpp
                LIBS nlohmann_json::nlohmann_json LABELS integration WHOLE)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 4's acceptance on a real (namespaced) network: with 20 % kernel-level loss on the
+# The harsh-comms acceptance on a real (namespaced) network: with 20 % kernel-level loss on the
 # robot-to-robot links (nftables on the test bridge) and the agents' own 50 ms latency,
 # greedy-ci's mean RMSE (4 robots, one beacon, 120 s, seed 1) stays within 1.5x of a lossless
 # run of the same trial on the same network, and no DDS packet leaves the test network.

@@ -234,7 +234,7 @@ RunResult RunFilter(const datasets::MrclamDataset& dataset, const std::vector<Tr
     for (int i = 0; i < n; ++i) {
       if (peer_of[i].empty()) continue;
       if (mode == RunMode::kGreedyCi) {
-        Add(agents[i].CorrectPeersCovarianceIntersection(peer_of[i], options.gate_probability),
+        Add(agents[i].CorrectBySplitCi(peer_of[i], options.gate_probability),
             &result);
       } else {
         Add(agents[i].Correct(peer_of[i], options.gate_probability), &result);
