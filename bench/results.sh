@@ -5,12 +5,13 @@
 # machine, load, wall time). A number in the documents is therefore one a run printed.
 #
 # usage: bench/results.sh [--build DIR] [--runs DIR] [--resume] [--seed N] [--seeds "2 3"]
-#                         [--print] [TABLE...]
+#                         [--dataset DIR] [--print] [TABLE...]
 #   TABLE       paper      the paper scenario, 3 robots, 600 s, odometry / imu / greedy
 #               swarm      the swarm scenario, 6 robots, 600 s, five modes
 #               seeds      the swarm scenario again for each of --seeds
 #               anchorless swarm-anchorless, 300 s, five modes
 #               comms      the cases of comms_trial_test: swarm, 240 s, seed 3, seven runs
+#               mrclam     the MR.CLAM replay (scenario mrclam, --dataset DIR), five modes
 #               sweep      `swarm sweep --jobs 2`: 31 cells of 600 s (about 19 min on 2 idle cores)
 #               correction fused_correction_bench (Google Benchmark)
 #               all        every table above
@@ -22,6 +23,8 @@
 #                them under the header line they were made with; run only what is missing
 #   --seed N     seed of paper, swarm and anchorless (default 1)
 #   --seeds LIST seeds of the `seeds` table (default "2 3")
+#   --dataset DIR the unpacked MR.CLAM dataset of the `mrclam` table (default
+#                /tmp/replay-data/MRCLAM_Dataset6; needs `replay` in the build too)
 #   --print      print the tables instead of writing docs/results.md and README.md
 # Wall times depend on the machine and on what else runs on it: each header says how loaded it
 # was when the table started. Every run is bounded by `timeout`; a failed run stops the script
@@ -33,12 +36,13 @@ build=$repo/build/release
 runs=""
 seed=1
 seeds="2 3"
+dataset=/tmp/replay-data/MRCLAM_Dataset6
 print=false
 resume=false
 tables=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --build|--runs|--seed|--seeds)
+    --build|--runs|--seed|--seeds|--dataset)
       [ $# -ge 2 ] || { echo "results.sh: $1 needs a value (try --help)" >&2; exit 2; } ;;
   esac
   case "$1" in
@@ -49,10 +53,11 @@ while [ $# -gt 0 ]; do
     --resume) resume=true ;;
     --seed) seed=$2; shift ;;
     --seeds) seeds=$2; shift ;;
+    --dataset) dataset=$2; shift ;;
     --print) print=true ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
-    paper|swarm|seeds|anchorless|comms|sweep|correction) tables+=("$1") ;;
-    all) tables+=(paper swarm seeds anchorless comms sweep correction) ;;
+    paper|swarm|seeds|anchorless|comms|mrclam|sweep|correction) tables+=("$1") ;;
+    all) tables+=(paper swarm seeds anchorless comms mrclam sweep correction) ;;
     *) echo "results.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
   shift
@@ -66,6 +71,13 @@ bin=$build/bin
 for exe in swarm world agent monitor centralized; do
   [ -x "$bin/$exe" ] || { echo "results.sh: $bin/$exe missing (cmake --build $build)" >&2; exit 2; }
 done
+if [[ " ${tables[*]} " == *" mrclam "* ]]; then
+  [ -x "$bin/replay" ] || { echo "results.sh: $bin/replay missing (cmake --build $build)" >&2; exit 2; }
+  [ -d "$dataset" ] || {
+    echo "results.sh: --dataset '$dataset' is not a folder (unpack a MR.CLAM dataset there)" >&2
+    exit 2; }
+  dataset=$(cd "$dataset" && pwd)
+fi
 runs=${runs:-$repo/runs/results-$(date -u +%Y%m%d-%H%M%S)}
 mkdir -p "$runs"
 runs=$(cd "$runs" && pwd)
@@ -181,6 +193,10 @@ for table in "${tables[@]}"; do
         dirs+=("$runs/comms-$i")
       done
       write comms "$(header "Comms, seed 3, 240 s" "$start" "$start_load")" "${dirs[@]}" ;;
+    mrclam)
+      run "$runs/mrclam" 3600 --scenario mrclam --dataset "$dataset"
+      write mrclam "$(header "MR.CLAM $(basename "$dataset")" "$start" "$start_load")" \
+        "$runs/mrclam" ;;
     sweep)
       if ! { $resume && [ -f "$runs/sweep/sweep.md" ]; }; then
         fresh=true

@@ -5,7 +5,7 @@ the experiments; this file only reads what the runs wrote, so every number it pr
 run produced.
 
 usage: results_tables.py TABLE HEADER RUN_DIR... [--doc FILE] [--readme FILE]
-  TABLE   paper | swarm | seeds | anchorless | comms | sweep | correction
+  TABLE   paper | swarm | seeds | anchorless | comms | mrclam | sweep | correction
   HEADER  the one provenance line put above the table (date, commit, machine, wall time)
   RUN_DIR the run folders the table reads, in the order results.sh made them (for
           `correction`: a Google Benchmark JSON file; for `sweep`: the sweep folder)
@@ -270,6 +270,59 @@ def comms_tables(runs):
 
 
 # ---------------------------------------------------------------------------------------------
+# mrclam: the replay of a MR.CLAM dataset, every mode, beside CoLo's published figures.
+
+# CoLo's published average position RMSE over the five robots of MR.CLAM (its own setting: the
+# true heading given to every filter), quoted as they print them, not measured here.
+COLO_FIGURES = [
+    ("LS-Cen", "0.258"),
+    ("LS-BDA", "0.270"),
+    ("LS-CI", "0.282"),
+    ("GS-CI", "0.306"),
+    ("GS-SCI", "0.447"),
+]
+
+
+def dataset_of(run_dir):
+    """The dataset folder's name, from the resolved scenario the run folder keeps."""
+    path = os.path.join(run_dir, "scenario.pbtxt")
+    try:
+        with open(path) as f:
+            found = re.search(r'dataset_path:\s*"([^"]*)"', f.read())
+    except OSError as error:
+        fail(f"{path}: {error}")
+    return os.path.basename(os.path.normpath(found.group(1))) if found else "DIR"
+
+
+def mrclam_tables(runs):
+    summary = load_summary(runs[0])
+    rows = []
+    for mode, entry in summary["modes"].items():
+        robots = list(entry["robots"].values())
+        unscored = sum(r.get("unscored_samples", 0) for r in robots)
+        scored = sum(r.get("samples", 0) for r in robots)
+        rows.append([mode, sig(mean_of(robots, "rmse_m")), num(mean_of(robots, "heading_rmse_rad"), 4),
+                     num(entry.get("nees_mean"), 2), band(entry), f"{scored} / {unscored}"])
+    n = len(next(iter(summary["modes"].values()))["robots"]) if summary["modes"] else 0
+    what = (f"`swarm run --scenario {summary['scenario']} --dataset {dataset_of(runs[0])} "
+            f"--no-record`")
+    ours = table(["mode", "position RMSE [m]", "heading RMSE [rad]", "mean NEES",
+                  "95 % band", "samples scored / unscored"], rows)
+    colo = table(["CoLo algorithm", "position RMSE [m], as published"],
+                 [[name, value] for name, value in COLO_FIGURES])
+    doc = (f"{what} ({summary['duration_s']:g} s of data); means over the {n} robots; "
+           f"{mode_wall(summary)}.\n\n{ours}\n\nCoLo's published figures on MR.CLAM, "
+           f"quoted, not run here (their setting: every filter is given the true heading; "
+           f"ours estimate it, with noise fitted on the dataset's first half):\n\n{colo}")
+    small = table(["mode", "position RMSE [m]", "mean NEES", "95 % band for it"],
+                  [[r[0], r[1], r[3], r[4]] for r in rows])
+    colo_line = ", ".join(f"{name} {value}" for name, value in COLO_FIGURES)
+    readme = (f"{what}, mean over the {n} robots:\n\n{small}\n\n"
+              f"CoLo's published figures (true heading given): {colo_line} m.")
+    return doc, readme
+
+
+# ---------------------------------------------------------------------------------------------
 # sweep: the launcher's own sweep.md, as it wrote it.
 
 def sweep_tables(runs):
@@ -318,6 +371,7 @@ TABLES = {
     "seeds": seeds_tables,
     "anchorless": anchorless_tables,
     "comms": comms_tables,
+    "mrclam": mrclam_tables,
     "sweep": sweep_tables,
     "correction": correction_tables,
 }
