@@ -1,7 +1,7 @@
 #pragma once
 
-// The project's topics: one place that names each topic and chooses its QoS. README.md's
-// topics table mirrors this file.
+// The project's topics: one place that names each topic and chooses its QoS. The topics
+// table of docs/architecture.md mirrors this file.
 
 #include "common/dds/topic.h"
 #include "swarm_topics.h"
