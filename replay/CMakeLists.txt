@@ -9,5 +9,5 @@ target_include_directories(swarm_replay_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_replay_config PUBLIC swarm_replay_core swarm_config PRIVATE swarm_warnings)
 
 add_executable(replay main.cpp replay_node.cpp)
-target_link_libraries(replay PRIVATE swarm_replay_config swarm_dds swarm_config swarm_process
+target_link_libraries(replay PRIVATE swarm_replay_config swarm_dds swarm_lockstep swarm_config swarm_process
                       spdlog::spdlog swarm_warnings)

@@ -10,6 +10,7 @@
 
 #include "common/config/scenario_loader.h"
 #include "common/dds/lifecycle.h"
+#include "common/dds/lockstep_gate.h"
 #include "common/dds/sample_helpers.h"
 #include "common/dds/topics.h"
 #include "common/dds/waitset.h"
@@ -63,12 +64,6 @@ struct ReplayIo {
   std::map<int, std::unique_ptr<dds::Writer<swarm_msg_SensorFrame>>> frames;
 };
 
-struct AgentLiveness {
-  int64_t last_reported_step = -1;
-  bool ready = false;
-  bool alive = true;
-};
-
 void Publish(const ReplayIo& io, int robot_id, const ReplayFrame& frame) {
   swarm_msg_SensorFrame msg{};
   msg.robot_id = robot_id;
@@ -97,87 +92,6 @@ void Publish(const ReplayIo& io, int robot_id, const ReplayFrame& frame) {
   truth.y_m = (*frame.truth)[kY];
   truth.theta_rad = (*frame.truth)[kTheta];
   io.truths.Write(truth);
-}
-
-void DrainReports(ReplayIo& io, std::map<int, AgentLiveness>& agents, int* monitors_ready) {
-  io.estimates.TakeEach([&](const swarm_msg_PoseEstimate& estimate) {
-    auto it = agents.find(estimate.robot_id);
-    if (it == agents.end()) return;
-    if (!it->second.alive) {
-      spdlog::info("replay: agent {} is back at step {}", estimate.robot_id, estimate.step);
-      it->second.alive = true;
-    }
-    it->second.last_reported_step = std::max(it->second.last_reported_step, estimate.step);
-  });
-  io.statuses.TakeEach([&](const swarm_msg_ProcessStatus& status) {
-    if (status.role == swarm_msg_ROLE_MONITOR && status.state == swarm_msg_STATE_READY) {
-      ++*monitors_ready;
-    }
-    if (status.role != swarm_msg_ROLE_AGENT) return;
-    auto it = agents.find(status.robot_id);
-    if (it == agents.end()) return;
-    if (status.state == swarm_msg_STATE_READY) it->second.ready = true;
-    if (status.state == swarm_msg_STATE_FAILED || status.state == swarm_msg_STATE_FINISHED) {
-      if (it->second.alive) spdlog::warn("replay: agent {} left the run", status.robot_id);
-      it->second.alive = false;
-    }
-  });
-}
-
-// As the world's: every agent and monitor ready and matched, or the startup timeout.
-bool AwaitStartup(ReplayIo& io, std::map<int, AgentLiveness>& agents, int expected_monitors,
-                  double timeout_s) {
-  int monitors_ready = 0;
-  const auto deadline = Clock::now() + Seconds(timeout_s);
-  while (!StopRequested()) {
-    DrainReports(io, agents, &monitors_ready);
-    int ready = 0;
-    for (const auto& [id, agent] : agents) ready += agent.ready ? 1 : 0;
-    const bool matched =
-        io.MatchedAgents() >= ready && io.truths.MatchedReaders() >= expected_monitors;
-    if (ready == static_cast<int>(agents.size()) && monitors_ready >= expected_monitors &&
-        matched) {
-      return true;
-    }
-    if (Clock::now() > deadline) {
-      for (auto& [id, agent] : agents) {
-        if (!agent.ready) {
-          spdlog::warn("replay: agent {} not ready after {:.0f} s; starting without it", id,
-                       timeout_s);
-          agent.alive = false;
-        }
-      }
-      return ready > 0;
-    }
-    io.waitset.Wait(std::chrono::milliseconds(50));
-  }
-  return false;
-}
-
-// Lockstep: until every live agent reported `step`; one silent for `stall_timeout_s` is dead.
-void AwaitStep(ReplayIo& io, std::map<int, AgentLiveness>& agents, int64_t step,
-               double stall_timeout_s) {
-  int ignored_monitors = 0;
-  const auto deadline = Clock::now() + Seconds(stall_timeout_s);
-  while (!StopRequested()) {
-    DrainReports(io, agents, &ignored_monitors);
-    bool all_done = true;
-    for (const auto& [id, agent] : agents) {
-      if (agent.alive && agent.last_reported_step < step) all_done = false;
-    }
-    if (all_done) return;
-    if (Clock::now() > deadline) {
-      for (auto& [id, agent] : agents) {
-        if (agent.alive && agent.last_reported_step < step) {
-          spdlog::warn("replay: agent {} stalled: no estimate for step {} within {:.1f} s; "
-                       "going on without it", id, step, stall_timeout_s);
-          agent.alive = false;
-        }
-      }
-      return;
-    }
-    io.waitset.Wait(std::chrono::milliseconds(20));
-  }
 }
 
 void LogTimeline(const ReplayTimeline& timeline, const std::string& path) {
@@ -216,12 +130,17 @@ int RunReplayNode(const ReplayNodeOptions& options) {
   LogTimeline(timeline, DatasetPath(scenario, loaded.directory));
 
   ReplayIo io(options, timeline);
-  std::map<int, AgentLiveness> agents;
-  for (const ReplayRobot& robot : timeline.robots) agents[robot.id] = AgentLiveness{};
+  std::vector<int> robot_ids;
+  for (const ReplayRobot& robot : timeline.robots) robot_ids.push_back(robot.id);
+  dds::LockstepGate gate("replay", robot_ids, io.estimates, io.statuses, io.waitset);
   const double duration_s = timeline.duration_s();
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,
                      duration_s);
-  if (!AwaitStartup(io, agents, options.expected_monitors, scenario.timing().startup_timeout_s())) {
+  const auto matched = [&](int ready) {
+    return io.MatchedAgents() >= ready && io.truths.MatchedReaders() >= options.expected_monitors;
+  };
+  if (!gate.AwaitStartup(matched, options.expected_monitors,
+                         scenario.timing().startup_timeout_s())) {
     spdlog::error("replay: no agent became ready within {:.0f} s (run '{}')",
                   scenario.timing().startup_timeout_s(), options.run_id);
     dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_FAILED, -1, 0.0);
@@ -232,7 +151,6 @@ int RunReplayNode(const ReplayNodeOptions& options) {
   const double step_s = timeline.step_s;
   const auto wall_start = Clock::now();
   auto next_progress = wall_start;
-  int monitors_ignored = 0;
   int64_t published_step = 0;
   for (int64_t step = 0; step <= timeline.last_step; ++step) {
     published_step = step;
@@ -240,12 +158,12 @@ int RunReplayNode(const ReplayNodeOptions& options) {
       Publish(io, robot.id, robot.frames[static_cast<size_t>(step)]);
     }
     if (lockstep) {
-      AwaitStep(io, agents, step, scenario.timing().stall_timeout_s());
+      gate.AwaitStep(step, scenario.timing().stall_timeout_s());
     } else {
       const auto due = wall_start + Seconds(static_cast<double>(step + 1) * step_s /
                                             scenario.timing().rate());
       std::this_thread::sleep_until(due);
-      DrainReports(io, agents, &monitors_ignored);
+      gate.Drain();
     }
     if (options.progress && Clock::now() >= next_progress) {
       std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(step) * step_s, duration_s,
@@ -268,13 +186,11 @@ int RunReplayNode(const ReplayNodeOptions& options) {
     std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,
                 duration_s, wall_s);
   }
-  int alive = 0;
-  for (const auto& [id, agent] : agents) alive += agent.alive ? 1 : 0;
   spdlog::info("replay: {} steps ({:.1f} s of the dataset) in {:.2f} s wall ({:.0f}x real "
                "time), {} of {} agents alive at the end", published_step,
                static_cast<double>(published_step) * step_s, wall_s,
-               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9), alive,
-               agents.size());
+               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9),
+               gate.alive_count(), gate.agent_count());
   return interrupted ? kExitInterrupted : kExitOk;
 }
 

@@ -7,5 +7,5 @@ target_link_libraries(swarm_world_files PUBLIC swarm_world_core swarm_config PRI
 
 # The process: DDS adapters around the simulator.
 add_executable(world main.cpp world_node.cpp scenario_options.cpp)
-target_link_libraries(world PRIVATE swarm_world_files swarm_dds swarm_config swarm_process
+target_link_libraries(world PRIVATE swarm_world_files swarm_dds swarm_lockstep swarm_config swarm_process
                       spdlog::spdlog swarm_warnings)

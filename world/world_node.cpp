@@ -10,6 +10,7 @@
 
 #include "common/config/scenario_loader.h"
 #include "common/dds/lifecycle.h"
+#include "common/dds/lockstep_gate.h"
 #include "common/dds/sample_helpers.h"
 #include "common/dds/topics.h"
 #include "common/dds/waitset.h"
@@ -65,13 +66,6 @@ struct WorldIo {
   std::map<int, std::unique_ptr<dds::Writer<swarm_msg_SensorFrame>>> frames;
 };
 
-// What the world knows of each agent: the last step it reported and whether it is alive.
-struct AgentLiveness {
-  int64_t last_reported_step = -1;
-  bool ready = false;
-  bool alive = true;
-};
-
 void Publish(const WorldIo& io, const SensorFrame& frame, const LidarOptions& lidar,
              const Pose2& truth) {
   swarm_msg_SensorFrame msg{};
@@ -105,98 +99,12 @@ void Publish(const WorldIo& io, const SensorFrame& frame, const LidarOptions& li
   io.truths.Write(truth_msg);
 }
 
-void DrainReports(WorldIo& io, std::map<int, AgentLiveness>& agents, int* monitors_ready) {
-  io.estimates.TakeEach([&](const swarm_msg_PoseEstimate& estimate) {
-    auto it = agents.find(estimate.robot_id);
-    if (it == agents.end()) return;
-    if (!it->second.alive) {
-      spdlog::info("world: agent {} is back at step {}", estimate.robot_id, estimate.step);
-      it->second.alive = true;
-    }
-    it->second.last_reported_step = std::max(it->second.last_reported_step, estimate.step);
-  });
-  io.statuses.TakeEach([&](const swarm_msg_ProcessStatus& status) {
-    if (status.role == swarm_msg_ROLE_MONITOR && status.state == swarm_msg_STATE_READY) {
-      ++*monitors_ready;
-    }
-    if (status.role != swarm_msg_ROLE_AGENT) return;
-    auto it = agents.find(status.robot_id);
-    if (it == agents.end()) return;
-    if (status.state == swarm_msg_STATE_READY) it->second.ready = true;
-    if (status.state == swarm_msg_STATE_FAILED || status.state == swarm_msg_STATE_FINISHED) {
-      if (it->second.alive) spdlog::warn("world: agent {} left the run", status.robot_id);
-      it->second.alive = false;
-    }
-  });
-}
-
-// Waits until every agent and monitor is ready and matched, or the startup timeout passes.
-// Agents that are not ready by then are left out (they may still join).
-bool AwaitStartup(WorldIo& io, std::map<int, AgentLiveness>& agents, int expected_monitors,
-                  double timeout_s) {
-  int monitors_ready = 0;
-  const auto deadline = Clock::now() + Seconds(timeout_s);
-  while (!StopRequested()) {
-    DrainReports(io, agents, &monitors_ready);
-    int ready = 0;
-    for (const auto& [id, agent] : agents) ready += agent.ready ? 1 : 0;
-    const bool matched = io.MatchedAgents() >= ready &&
-                         io.truths.MatchedReaders() >= expected_monitors;
-    if (ready == static_cast<int>(agents.size()) && monitors_ready >= expected_monitors && matched) {
-      return true;
-    }
-    if (Clock::now() > deadline) {
-      for (auto& [id, agent] : agents) {
-        if (!agent.ready) {
-          spdlog::warn("world: agent {} not ready after {:.0f} s; starting without it", id,
-                       timeout_s);
-          agent.alive = false;
-        }
-      }
-      if (monitors_ready < expected_monitors) {
-        spdlog::warn("world: {} of {} monitors ready; starting anyway", monitors_ready,
-                     expected_monitors);
-      }
-      return ready > 0;
-    }
-    io.waitset.Wait(std::chrono::milliseconds(50));
-  }
-  return false;
-}
-
-// Lockstep: blocks until every live agent reported `step`. An agent silent for
-// `stall_timeout_s` is declared dead and no longer waited for.
-void AwaitStep(WorldIo& io, std::map<int, AgentLiveness>& agents, int64_t step,
-               double stall_timeout_s) {
-  int ignored_monitors = 0;
-  const auto deadline = Clock::now() + Seconds(stall_timeout_s);
-  while (!StopRequested()) {
-    DrainReports(io, agents, &ignored_monitors);
-    bool all_done = true;
-    for (const auto& [id, agent] : agents) {
-      if (agent.alive && agent.last_reported_step < step) all_done = false;
-    }
-    if (all_done) return;
-    if (Clock::now() > deadline) {
-      for (auto& [id, agent] : agents) {
-        if (agent.alive && agent.last_reported_step < step) {
-          spdlog::warn("world: agent {} stalled: no estimate for step {} within {:.1f} s; "
-                       "going on without it", id, step, stall_timeout_s);
-          agent.alive = false;
-        }
-      }
-      return;
-    }
-    io.waitset.Wait(std::chrono::milliseconds(20));
-  }
-}
-
 // Publishes every step's frames and truths until the trial's end or a stop; returns the last
 // step published. Lockstep waits for every live agent's report of a step before the next;
 // otherwise steps are paced at timing.rate times real time. The next step does not depend on
 // the agents (the autopilot drives on the world's own data), so it is computed while they work
 // on this one; it is published only after.
-int64_t RunSteps(WorldIo& io, WorldSim& sim, std::map<int, AgentLiveness>& agents,
+int64_t RunSteps(WorldIo& io, WorldSim& sim, dds::LockstepGate& gate,
                  const config::Scenario& scenario, const WorldOptions& world_options,
                  bool progress, Clock::time_point wall_start) {
   const bool lockstep = scenario.timing().pacing() == config::Timing::LOCKSTEP;
@@ -204,8 +112,6 @@ int64_t RunSteps(WorldIo& io, WorldSim& sim, std::map<int, AgentLiveness>& agent
   const auto total_steps = static_cast<int64_t>(std::llround(scenario.duration_s() / step_s));
   auto next_progress = wall_start;
   std::vector<SensorFrame> frames = sim.initial_frames();
-  int monitors_ignored = 0;
-
   std::vector<Pose2> truths = sim.true_poses();
   int64_t published_step = 0;
   for (int64_t step = 0;; ++step) {
@@ -217,12 +123,12 @@ int64_t RunSteps(WorldIo& io, WorldSim& sim, std::map<int, AgentLiveness>& agent
     std::vector<SensorFrame> next_frames;
     if (!last) next_frames = sim.Step();
     if (lockstep) {
-      AwaitStep(io, agents, step, scenario.timing().stall_timeout_s());
+      gate.AwaitStep(step, scenario.timing().stall_timeout_s());
     } else {
       const auto due = wall_start + Seconds(static_cast<double>(step + 1) * step_s /
                                             scenario.timing().rate());
       std::this_thread::sleep_until(due);
-      DrainReports(io, agents, &monitors_ignored);
+      gate.Drain();
     }
     if (progress && Clock::now() >= next_progress) {
       std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(step) * step_s, scenario.duration_s(),
@@ -239,7 +145,7 @@ int64_t RunSteps(WorldIo& io, WorldSim& sim, std::map<int, AgentLiveness>& agent
 
 // Says goodbye (finished, or failed when `interrupted`), waits briefly for the last samples to be
 // acknowledged and logs the run's pace.
-void Finish(WorldIo& io, const std::map<int, AgentLiveness>& agents,
+void Finish(WorldIo& io, const dds::LockstepGate& gate,
             const config::Scenario& scenario, double step_s, int64_t published_step,
             bool interrupted, bool progress, Clock::time_point wall_start) {
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
@@ -253,13 +159,11 @@ void Finish(WorldIo& io, const std::map<int, AgentLiveness>& agents,
     std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,
                 scenario.duration_s(), wall_s);
   }
-  int alive = 0;
-  for (const auto& [id, agent] : agents) alive += agent.alive ? 1 : 0;
   spdlog::info("world: {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time), {} of "
                "{} agents alive at the end",
                published_step, static_cast<double>(published_step) * step_s, wall_s,
-               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9), alive,
-               agents.size());
+               static_cast<double>(published_step) * step_s / std::max(wall_s, 1e-9),
+               gate.alive_count(), gate.agent_count());
 }
 
 }  // namespace
@@ -289,11 +193,16 @@ int RunWorldNode(const WorldNodeOptions& options) {
                robots.size(), scenario.duration_s(), scenario.seed(), options.run_id);
 
   WorldIo io(options, robots);
-  std::map<int, AgentLiveness> agents;
-  for (const RobotSpec& robot : robots) agents[robot.id] = AgentLiveness{};
+  std::vector<int> robot_ids;
+  for (const RobotSpec& robot : robots) robot_ids.push_back(robot.id);
+  dds::LockstepGate gate("world", robot_ids, io.estimates, io.statuses, io.waitset);
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,
                      scenario.duration_s());
-  if (!AwaitStartup(io, agents, options.expected_monitors, scenario.timing().startup_timeout_s())) {
+  const auto matched = [&](int ready) {
+    return io.MatchedAgents() >= ready && io.truths.MatchedReaders() >= options.expected_monitors;
+  };
+  if (!gate.AwaitStartup(matched, options.expected_monitors,
+                         scenario.timing().startup_timeout_s())) {
     spdlog::error("world: no agent became ready within {:.0f} s (run '{}')",
                   scenario.timing().startup_timeout_s(), options.run_id);
     dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_FAILED, -1, 0.0);
@@ -302,9 +211,9 @@ int RunWorldNode(const WorldNodeOptions& options) {
 
   const auto wall_start = Clock::now();
   const int64_t published_step =
-      RunSteps(io, sim, agents, scenario, world_options, options.progress, wall_start);
+      RunSteps(io, sim, gate, scenario, world_options, options.progress, wall_start);
   const bool interrupted = StopRequested();
-  Finish(io, agents, scenario, world_options.step_s, published_step, interrupted, options.progress,
+  Finish(io, gate, scenario, world_options.step_s, published_step, interrupted, options.progress,
          wall_start);
   return interrupted ? kExitInterrupted : kExitOk;
 }
