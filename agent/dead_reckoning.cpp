@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agent/core/estimation/stacked_update.h"
 #include "common/geometry/angle.h"
 
 namespace swarm::agent {
@@ -24,7 +25,7 @@ ReckonedPose DeadReckon(const Pose2& pose, const Eigen::Matrix3d& covariance,
     const Eigen::Matrix3d rate_Q = travel_variance * step.G * step.G.transpose();
     result.pose = step.mean;
     result.covariance = step.F * result.covariance * step.F.transpose() + step.Q + rate_Q;
-    result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
+    result.covariance = estimation::Symmetrized(result.covariance);
     done_s += dt;
   }
   result.pose[kTheta] = WrapAngle(result.pose[kTheta]);

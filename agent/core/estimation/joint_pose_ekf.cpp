@@ -32,7 +32,7 @@ JointPoseEkf::JointPoseEkf(const std::vector<Pose2>& start_poses,
 void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
   const Eigen::Index at = 3 * index;
   x_.segment<3>(at) = prediction.mean;
-  x_[at + kTheta] = WrapAngle(x_[at + kTheta]);
+  x_[at + kTheta] = WrapHeading(x_[at + kTheta]);
   // Only robot `index` moves: pose_i = F pose_i + B b_i (+ noise), B = G diag(travel), so
   // its rows and columns get [F B], its block also Q.
   if (has_scale_errors()) {
@@ -49,7 +49,7 @@ void JointPoseEkf::Predict(int index, const MotionPrediction& prediction) {
     P_.middleCols(at, 3) = P_.middleCols(at, 3) * prediction.F.transpose();
   }
   P_.block<3, 3>(at, at) += prediction.Q;
-  P_ = 0.5 * (P_ + P_.transpose());
+  P_ = Symmetrized(P_);
 }
 
 void JointPoseEkf::Predict(int index, const VelocityOdometry& odometry,
@@ -113,10 +113,8 @@ CorrectionReport JointPoseEkf::Correct(std::span<const JointObservation> observa
   const Eigen::MatrixXd& K = gain->K;
   report.nis = update->nu.dot(gain->S.solve(update->nu));
   x_ += K * update->nu;
-  for (int i = 0; i < size(); ++i) x_[3 * i + kTheta] = WrapAngle(x_[3 * i + kTheta]);
-  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(x_.size(), x_.size()) - K * update->H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * update->R * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  for (int i = 0; i < size(); ++i) x_[3 * i + kTheta] = WrapHeading(x_[3 * i + kTheta]);
+  P_ = JosephUpdate(P_, K, update->H, update->R);
   report.fused = update->measurements;
   return report;
 }
