@@ -12,6 +12,7 @@
 #include "common/dds/lifecycle.h"
 #include "common/dds/lockstep_gate.h"
 #include "common/dds/sample_helpers.h"
+#include "common/dds/stepping_io.h"
 #include "common/dds/topics.h"
 #include "common/dds/waitset.h"
 #include "common/process/exit_codes.h"
@@ -24,47 +25,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-// The DDS side: one frame writer per robot, the truth, estimates ("step done") and lifecycle.
-struct ReplayIo {
-  ReplayIo(const ReplayNodeOptions& options, const ReplayTimeline& timeline)
-      : participant(dds::kDomainId, options.dds_config, options.run_id),
-        truth_topic(participant),
-        estimate_topic(participant),
-        status_topic(participant),
-        truths(participant, truth_topic),
-        status(participant, status_topic),
-        estimates(participant, estimate_topic),
-        statuses(participant, status_topic),
-        waitset(participant) {
-    waitset.AttachReader(estimates.handle());
-    waitset.AttachReader(statuses.handle());
-    for (const ReplayRobot& robot : timeline.robots) {
-      frame_topics.push_back(
-          std::make_unique<dds::Topic<swarm_msg_SensorFrame>>(participant, robot.id));
-      frames[robot.id] =
-          std::make_unique<dds::Writer<swarm_msg_SensorFrame>>(participant, *frame_topics.back());
-    }
-  }
-  int MatchedAgents() const {
-    int matched = 0;
-    for (const auto& [id, writer] : frames) matched += writer->MatchedReaders() > 0 ? 1 : 0;
-    return matched;
-  }
-  dds::Participant participant;
-  dds::Topic<swarm_msg_GroundTruth> truth_topic;
-  dds::Topic<swarm_msg_PoseEstimate> estimate_topic;
-  dds::Topic<swarm_msg_ProcessStatus> status_topic;
-  dds::Writer<swarm_msg_GroundTruth> truths;
-  dds::Writer<swarm_msg_ProcessStatus> status;
-  dds::Reader<swarm_msg_PoseEstimate> estimates;
-  dds::Reader<swarm_msg_ProcessStatus> statuses;
-  dds::WaitSet waitset;
-  // Declared last: destroyed before the participant that owns them.
-  std::vector<std::unique_ptr<dds::Topic<swarm_msg_SensorFrame>>> frame_topics;
-  std::map<int, std::unique_ptr<dds::Writer<swarm_msg_SensorFrame>>> frames;
-};
 
-void Publish(const ReplayIo& io, int robot_id, const ReplayFrame& frame) {
+void Publish(const dds::SteppingIo& io, int robot_id, const ReplayFrame& frame) {
   swarm_msg_SensorFrame msg{};
   msg.robot_id = robot_id;
   msg.step = frame.step;
@@ -129,9 +91,9 @@ int RunReplayNode(const ReplayNodeOptions& options) {
   }
   LogTimeline(timeline, DatasetPath(scenario, loaded.directory));
 
-  ReplayIo io(options, timeline);
   std::vector<int> robot_ids;
   for (const ReplayRobot& robot : timeline.robots) robot_ids.push_back(robot.id);
+  dds::SteppingIo io(options.dds_config, options.run_id, robot_ids);
   dds::LockstepGate gate("replay", robot_ids, io.estimates, io.statuses, io.waitset);
   const double duration_s = timeline.duration_s();
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,

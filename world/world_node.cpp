@@ -12,6 +12,7 @@
 #include "common/dds/lifecycle.h"
 #include "common/dds/lockstep_gate.h"
 #include "common/dds/sample_helpers.h"
+#include "common/dds/stepping_io.h"
 #include "common/dds/topics.h"
 #include "common/dds/waitset.h"
 #include "common/process/exit_codes.h"
@@ -26,47 +27,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-// The DDS side of the world: writers of sensor data and truth, readers of estimates and
-// lifecycle.
-struct WorldIo {
-  WorldIo(const WorldNodeOptions& options, const std::vector<RobotSpec>& robots)
-      : participant(dds::kDomainId, options.dds_config, options.run_id),
-        truth_topic(participant),
-        estimate_topic(participant),
-        status_topic(participant),
-        truths(participant, truth_topic),
-        status(participant, status_topic),
-        estimates(participant, estimate_topic),
-        statuses(participant, status_topic),
-        waitset(participant) {
-    waitset.AttachReader(estimates.handle());
-    waitset.AttachReader(statuses.handle());
-    for (const RobotSpec& robot : robots) {
-      frame_topics.push_back(std::make_unique<dds::Topic<swarm_msg_SensorFrame>>(participant, robot.id));
-      frames[robot.id] =
-          std::make_unique<dds::Writer<swarm_msg_SensorFrame>>(participant, *frame_topics.back());
-    }
-  }
-  int MatchedAgents() const {
-    int matched = 0;
-    for (const auto& [id, writer] : frames) matched += writer->MatchedReaders() > 0 ? 1 : 0;
-    return matched;
-  }
-  dds::Participant participant;
-  dds::Topic<swarm_msg_GroundTruth> truth_topic;
-  dds::Topic<swarm_msg_PoseEstimate> estimate_topic;
-  dds::Topic<swarm_msg_ProcessStatus> status_topic;
-  dds::Writer<swarm_msg_GroundTruth> truths;
-  dds::Writer<swarm_msg_ProcessStatus> status;
-  dds::Reader<swarm_msg_PoseEstimate> estimates;
-  dds::Reader<swarm_msg_ProcessStatus> statuses;
-  dds::WaitSet waitset;
-  // Declared last: destroyed before the participant that owns them.
-  std::vector<std::unique_ptr<dds::Topic<swarm_msg_SensorFrame>>> frame_topics;
-  std::map<int, std::unique_ptr<dds::Writer<swarm_msg_SensorFrame>>> frames;
-};
 
-void Publish(const WorldIo& io, const SensorFrame& frame, const LidarOptions& lidar,
+void Publish(const dds::SteppingIo& io, const SensorFrame& frame, const LidarOptions& lidar,
              const Pose2& truth) {
   swarm_msg_SensorFrame msg{};
   msg.robot_id = frame.robot_id;
@@ -104,7 +66,7 @@ void Publish(const WorldIo& io, const SensorFrame& frame, const LidarOptions& li
 // otherwise steps are paced at timing.rate times real time. The next step does not depend on
 // the agents (the autopilot drives on the world's own data), so it is computed while they work
 // on this one; it is published only after.
-int64_t RunSteps(WorldIo& io, WorldSim& sim, dds::LockstepGate& gate,
+int64_t RunSteps(dds::SteppingIo& io, WorldSim& sim, dds::LockstepGate& gate,
                  const config::Scenario& scenario, const WorldOptions& world_options,
                  bool progress, Clock::time_point wall_start) {
   const bool lockstep = scenario.timing().pacing() == config::Timing::LOCKSTEP;
@@ -145,7 +107,7 @@ int64_t RunSteps(WorldIo& io, WorldSim& sim, dds::LockstepGate& gate,
 
 // Says goodbye (finished, or failed when `interrupted`), waits briefly for the last samples to be
 // acknowledged and logs the run's pace.
-void Finish(WorldIo& io, const dds::LockstepGate& gate,
+void Finish(dds::SteppingIo& io, const dds::LockstepGate& gate,
             const config::Scenario& scenario, double step_s, int64_t published_step,
             bool interrupted, bool progress, Clock::time_point wall_start) {
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
@@ -192,9 +154,9 @@ int RunWorldNode(const WorldNodeOptions& options) {
   spdlog::info("world: scenario '{}', {} robots, {:.0f} s, seed {}, run '{}'", scenario.name(),
                robots.size(), scenario.duration_s(), scenario.seed(), options.run_id);
 
-  WorldIo io(options, robots);
   std::vector<int> robot_ids;
   for (const RobotSpec& robot : robots) robot_ids.push_back(robot.id);
+  dds::SteppingIo io(options.dds_config, options.run_id, robot_ids);
   dds::LockstepGate gate("world", robot_ids, io.estimates, io.statuses, io.waitset);
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,
                      scenario.duration_s());

@@ -8,8 +8,8 @@ add_library(swarm_dds STATIC match_wait.cpp participant.cpp qos.cpp waitset.cpp)
 target_include_directories(swarm_dds PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(swarm_dds PUBLIC CycloneDDS::ddsc swarm_msgs PRIVATE swarm_warnings)
 
-# The stepping side of lockstep, shared by the world and the dataset replay.
-add_library(swarm_lockstep STATIC lockstep_gate.cpp)
+# The stepping process's DDS side and lockstep, shared by the world and the dataset replay.
+add_library(swarm_lockstep STATIC lockstep_gate.cpp stepping_io.cpp)
 target_include_directories(swarm_lockstep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_lockstep PUBLIC swarm_dds PRIVATE swarm_process spdlog::spdlog
                       swarm_warnings)
