@@ -98,9 +98,7 @@ int RunReplayNode(const ReplayNodeOptions& options) {
   const double duration_s = timeline.duration_s();
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,
                      duration_s);
-  const auto matched = [&](int ready) {
-    return io.MatchedAgents() >= ready && io.truths.MatchedReaders() >= options.expected_monitors;
-  };
+  const auto matched = [&](int ready) { return io.Reaches(ready, options.expected_monitors); };
   if (!gate.AwaitStartup(matched, options.expected_monitors,
                          scenario.timing().startup_timeout_s())) {
     spdlog::error("replay: no agent became ready within {:.0f} s (run '{}')",
@@ -137,12 +135,8 @@ int RunReplayNode(const ReplayNodeOptions& options) {
   }
 
   const bool interrupted = StopRequested();
-  dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
-                     interrupted ? swarm_msg_STATE_FAILED : swarm_msg_STATE_FINISHED,
-                     published_step, static_cast<double>(published_step) * step_s, duration_s);
-  for (const auto& [id, writer] : io.frames) writer->WaitForAcks(std::chrono::seconds(5));
-  io.truths.WaitForAcks(std::chrono::seconds(5));
-  io.status.WaitForAcks(std::chrono::seconds(2));
+  io.SayGoodbye(interrupted, published_step, static_cast<double>(published_step) * step_s,
+                duration_s);
   const double wall_s = Seconds(Clock::now() - wall_start).count();
   if (options.progress) {
     std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,

@@ -110,12 +110,8 @@ int64_t RunSteps(dds::SteppingIo& io, WorldSim& sim, dds::LockstepGate& gate,
 void Finish(dds::SteppingIo& io, const dds::LockstepGate& gate,
             const config::Scenario& scenario, double step_s, int64_t published_step,
             bool interrupted, bool progress, Clock::time_point wall_start) {
-  dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1,
-                     interrupted ? swarm_msg_STATE_FAILED : swarm_msg_STATE_FINISHED, published_step,
-                     static_cast<double>(published_step) * step_s, scenario.duration_s());
-  for (const auto& [id, writer] : io.frames) writer->WaitForAcks(std::chrono::seconds(5));
-  io.truths.WaitForAcks(std::chrono::seconds(5));
-  io.status.WaitForAcks(std::chrono::seconds(2));
+  io.SayGoodbye(interrupted, published_step, static_cast<double>(published_step) * step_s,
+                scenario.duration_s());
   const double wall_s = Seconds(Clock::now() - wall_start).count();
   if (progress) {
     std::printf("PROGRESS %.3f %.3f %.3f\n", static_cast<double>(published_step) * step_s,
@@ -160,9 +156,7 @@ int RunWorldNode(const WorldNodeOptions& options) {
   dds::LockstepGate gate("world", robot_ids, io.estimates, io.statuses, io.waitset);
   dds::PublishStatus(io.status, swarm_msg_ROLE_WORLD, -1, swarm_msg_STATE_READY, -1, 0.0,
                      scenario.duration_s());
-  const auto matched = [&](int ready) {
-    return io.MatchedAgents() >= ready && io.truths.MatchedReaders() >= options.expected_monitors;
-  };
+  const auto matched = [&](int ready) { return io.Reaches(ready, options.expected_monitors); };
   if (!gate.AwaitStartup(matched, options.expected_monitors,
                          scenario.timing().startup_timeout_s())) {
     spdlog::error("world: no agent became ready within {:.0f} s (run '{}')",

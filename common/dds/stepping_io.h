@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -20,6 +21,12 @@ struct SteppingIo {
 
   // How many robots' frame writers have at least one reader (their agent).
   int MatchedAgents() const;
+  // Whether our writers reach `ready_agents` agents and `monitors` monitors (LockstepGate's
+  // startup condition).
+  bool Reaches(int ready_agents, int monitors) const;
+  // The lifecycle's last word (finished, or failed), then a bounded wait for every writer's
+  // samples to be acknowledged, so the last frames and truths are not lost on exit.
+  void SayGoodbye(bool failed, int64_t last_step, double sim_time_s, double duration_s);
 
   Participant participant;
   Topic<swarm_msg_GroundTruth> truth_topic;
